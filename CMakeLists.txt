@@ -1,0 +1,46 @@
+# SPH–DEM fluid–structure stack: fluid_sph, solid_dem and the coupler, each thin over a library.
+cmake_minimum_required(VERSION 3.20)
+# C is enabled because CMake's FindHDF5 probes with the C compiler.
+project(sphdem_fsi VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SPHDEM_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(SPHDEM_NATIVE "Tune for this machine's CPU (-march=native)" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-restrict)  # GCC 12 false positives inside std::string
+endif()
+if(SPHDEM_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+
+add_subdirectory(common)
+add_subdirectory(solid_dem)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fluid_sph/CMakeLists.txt)
+  add_subdirectory(fluid_sph)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/coupler/CMakeLists.txt)
+  add_subdirectory(coupler)
+endif()
+
+if(SPHDEM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,43 @@
+#include "common/config/CaseSettings.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+#include "common/Error.hpp"
+
+namespace sphdem::config {
+
+void declare(Schema& s, CaseSettings& c) {
+  s.string("name", c.name).doc("Case name; names the default run directory runs/<name>");
+  s.string("description", c.description).doc("Free text describing the case");
+  s.real("end_time", c.endTime).unit("s").positive().required().doc(
+      "Simulated time at which the run stops (a run may stop earlier, e.g. at equilibrium)");
+  s.vec2("gravity", c.gravity).unit("m/s^2").doc("Body acceleration [gx, gy]");
+}
+
+void declare(Schema& s, OutputSettings& o) {
+  s.string("directory", o.directory)
+      .doc("Run directory for outputs and logs; empty means runs/<case name>");
+  s.real("frame_interval", o.frameInterval).unit("s").positive().doc(
+      "Simulated time between output frames");
+  s.boolean("enabled", o.enabled).doc("Write HDF5/XDMF frames at all");
+}
+
+std::string prepareRunDirectory(const OutputSettings& o, const CaseSettings& c,
+                                const std::string& override) {
+  std::string dir = !override.empty() ? override
+                    : !o.directory.empty() ? o.directory
+                                           : "runs/" + c.name;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw IoError(dir + ": cannot create the run directory: " + ec.message());
+  std::string probe = dir + "/.write_test";
+  {
+    std::ofstream p(probe);
+    if (!p) throw IoError(dir + ": the run directory is not writable");
+  }
+  std::filesystem::remove(probe, ec);
+  return dir;
+}
+
+}  // namespace sphdem::config

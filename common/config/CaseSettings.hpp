@@ -1,0 +1,32 @@
+#pragma once
+// The sections every program reads: [case] (name, duration, gravity) and [output] (where and
+// how often frames are written).
+#include <array>
+#include <string>
+
+#include "common/config/Schema.hpp"
+
+namespace sphdem::config {
+
+struct CaseSettings {
+  std::string name = "case";
+  std::string description;
+  double endTime = 0.0;                      // required
+  std::array<double, 2> gravity{0.0, -9.81};  // m/s^2
+};
+
+struct OutputSettings {
+  std::string directory;        // empty: runs/<case name>
+  double frameInterval = 0.01;  // s of simulated time between frames
+  bool enabled = true;
+};
+
+void declare(Schema& s, CaseSettings& c);
+void declare(Schema& s, OutputSettings& o);
+
+/// The run directory: `override` if given (command line), else [output] directory, else
+/// runs/<case name>. Created if missing; throws IoError if it cannot be created or written.
+std::string prepareRunDirectory(const OutputSettings& o, const CaseSettings& c,
+                                const std::string& override = {});
+
+}  // namespace sphdem::config

@@ -1,0 +1,103 @@
+#pragma once
+// Uniform 2D cell list for fixed-radius neighbour search (linked-cell method).
+// build() bins the points by a stable counting sort, so the order inside a cell is increasing
+// index and every loop over neighbours is deterministic. Buffers are reused between builds:
+// no allocation once the sizes have been reached.
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace sphdem::neighbours {
+
+class CellGrid {
+ public:
+  /// Bins points (x[i], y[i]) into square cells of side `cellSize` (>= the interaction radius)
+  /// covering their bounding box.
+  void build(std::span<const double> x, std::span<const double> y, double cellSize) {
+    assert(x.size() == y.size() && cellSize > 0);
+    const std::size_t n = x.size();
+    cellSize_ = cellSize;
+    if (n == 0) {
+      nx_ = ny_ = 0;
+      cellStart_.assign(1, 0);
+      sorted_.clear();
+      cellOf_.clear();
+      return;
+    }
+    auto [xmin, xmax] = std::minmax_element(x.begin(), x.end());
+    auto [ymin, ymax] = std::minmax_element(y.begin(), y.end());
+    x0_ = *xmin;
+    y0_ = *ymin;
+    nx_ = static_cast<int>((*xmax - x0_) / cellSize) + 1;
+    ny_ = static_cast<int>((*ymax - y0_) / cellSize) + 1;
+    const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+    cellStart_.assign(cells + 1, 0);
+    cellOf_.resize(n);
+    sorted_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      int c = cellIndex(x[i], y[i]);
+      cellOf_[i] = c;
+      ++cellStart_[static_cast<std::size_t>(c) + 1];
+    }
+    for (std::size_t c = 0; c < cells; ++c) cellStart_[c + 1] += cellStart_[c];
+    cursor_.assign(cellStart_.begin(), cellStart_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      sorted_[static_cast<std::size_t>(cursor_[static_cast<std::size_t>(cellOf_[i])]++)] =
+          static_cast<std::int32_t>(i);
+  }
+
+  /// Calls f(j) for every point j in the 3x3 block of cells around point i (i itself included).
+  template <class F>
+  void forEachCandidate(std::size_t i, F&& f) const {
+    const int c = cellOf_[i];
+    const int cx = c % nx_, cy = c / nx_;
+    for (int dy = -1; dy <= 1; ++dy) {
+      const int yy = cy + dy;
+      if (yy < 0 || yy >= ny_) continue;
+      const int xlo = std::max(cx - 1, 0), xhi = std::min(cx + 1, nx_ - 1);
+      const std::int32_t begin = cellStart_[static_cast<std::size_t>(yy * nx_ + xlo)];
+      const std::int32_t end = cellStart_[static_cast<std::size_t>(yy * nx_ + xhi) + 1];
+      for (std::int32_t k = begin; k < end; ++k) f(static_cast<std::size_t>(sorted_[k]));
+    }
+  }
+
+  /// Calls f(j) for every point j in the cells that may hold a point within the cell size of
+  /// (px, py) — for queries from points that are not in the grid.
+  template <class F>
+  void forEachCandidateNear(double px, double py, F&& f) const {
+    if (nx_ == 0) return;
+    const int cx = static_cast<int>(std::floor((px - x0_) / cellSize_));
+    const int cy = static_cast<int>(std::floor((py - y0_) / cellSize_));
+    for (int yy = std::max(cy - 1, 0); yy <= std::min(cy + 1, ny_ - 1); ++yy) {
+      const int xlo = std::max(cx - 1, 0), xhi = std::min(cx + 1, nx_ - 1);
+      if (xlo > xhi) continue;
+      const std::int32_t begin = cellStart_[static_cast<std::size_t>(yy * nx_ + xlo)];
+      const std::int32_t end = cellStart_[static_cast<std::size_t>(yy * nx_ + xhi) + 1];
+      for (std::int32_t k = begin; k < end; ++k) f(static_cast<std::size_t>(sorted_[k]));
+    }
+  }
+
+  /// Point indices in cell order (row-major cells, increasing index within a cell): a good
+  /// order to renumber particles for memory locality.
+  std::span<const std::int32_t> cellOrder() const { return sorted_; }
+  int cellsX() const { return nx_; }
+  int cellsY() const { return ny_; }
+
+ private:
+  int cellIndex(double px, double py) const {
+    int cx = std::clamp(static_cast<int>((px - x0_) / cellSize_), 0, nx_ - 1);
+    int cy = std::clamp(static_cast<int>((py - y0_) / cellSize_), 0, ny_ - 1);
+    return cy * nx_ + cx;
+  }
+  double x0_ = 0, y0_ = 0, cellSize_ = 1;
+  int nx_ = 0, ny_ = 0;
+  std::vector<std::int32_t> cellStart_;
+  std::vector<std::int32_t> cursor_;
+  std::vector<std::int32_t> cellOf_;
+  std::vector<std::int32_t> sorted_;
+};
+
+}  // namespace sphdem::neighbours

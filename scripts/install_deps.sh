@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages the project builds and runs with (uses sudo when not root).
+set -euo pipefail
+SUDO=""
+if [ "$(id -u)" != 0 ]; then SUDO=sudo; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends \
+  build-essential cmake ninja-build pkg-config \
+  libeigen3-dev libzmq3-dev cppzmq-dev protobuf-compiler libprotobuf-dev \
+  libhdf5-dev libgtest-dev libgmock-dev libtomlplusplus-dev libcli11-dev libspdlog-dev libfmt-dev \
+  python3 python3-numpy python3-h5py python3-matplotlib python3-zmq python3-protobuf
