@@ -4,6 +4,8 @@ add_library(sphdem_common
   config/Schema.cpp
   config/CaseFile.cpp
   config/CaseSettings.cpp
+  config/CouplingSettings.cpp
+  output/SeriesWriter.cpp
   output/FrameWriter.cpp
   Progress.cpp
   Log.cpp)

@@ -1,0 +1,26 @@
+#include "common/config/CouplingSettings.hpp"
+
+#include <filesystem>
+
+namespace sphdem::config {
+
+void declare(Schema& s, CouplingSettings& c) {
+  s.real("window", c.window).unit("s").positive().doc(
+      "Coupling window: interface data is exchanged once per window; each side subcycles inside");
+  s.choice("scheme", c.scheme, {"serial_explicit"}).doc(
+      "Coupling scheme: serial_explicit = solid state, then fluid step and forces, then solid step");
+  s.string("endpoint", c.endpoint).doc(
+      "\"ipc\" (a socket file coupler.ipc in the run directory) or a ZeroMQ URL such as "
+      "\"tcp://0.0.0.0:5555\" (coupler) / \"tcp://host:5555\" (solvers)");
+  s.real("timeout", c.timeout).unit("s").positive().doc(
+      "Deadline of every receive; a peer silent for longer is reported dead");
+  s.boolean("record_messages", c.recordMessages).doc(
+      "Record every interface message in coupling.h5 (for replay)");
+}
+
+std::string resolveEndpoint(const CouplingSettings& c, const std::string& runDirectory) {
+  if (c.endpoint != "ipc") return c.endpoint;
+  return "ipc://" + std::filesystem::absolute(runDirectory + "/coupler.ipc").string();
+}
+
+}  // namespace sphdem::config

@@ -1,0 +1,23 @@
+#pragma once
+// [coupling]: the window schedule and the transport, read by the coupler and by both solvers
+// when they run coupled.
+#include <string>
+
+#include "common/config/Schema.hpp"
+
+namespace sphdem::config {
+
+struct CouplingSettings {
+  double window = 1e-4;              // s
+  std::string scheme = "serial_explicit";
+  std::string endpoint = "ipc";      // "ipc" = ipc://<run dir>/coupler.ipc, or a full ZeroMQ URL
+  double timeout = 60.0;             // s, deadline of every receive
+  bool recordMessages = false;       // keep every message for replay
+};
+
+void declare(Schema& s, CouplingSettings& c);
+
+/// The ZeroMQ endpoint: "ipc" becomes ipc://<runDirectory>/coupler.ipc.
+std::string resolveEndpoint(const CouplingSettings& c, const std::string& runDirectory);
+
+}  // namespace sphdem::config

@@ -1,0 +1,118 @@
+#include "common/output/SeriesWriter.hpp"
+
+#include <hdf5.h>
+
+#include "common/Error.hpp"
+
+namespace sphdem::output {
+namespace {
+
+/// Creates the groups on the way to `path`'s parent.
+void makeParents(hid_t file, const std::string& path) {
+  for (std::size_t pos = path.find('/', 1); pos != std::string::npos;
+       pos = path.find('/', pos + 1)) {
+    std::string g = path.substr(0, pos);
+    if (H5Lexists(file, g.c_str(), H5P_DEFAULT) <= 0) {
+      hid_t id = H5Gcreate2(file, g.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+      H5Gclose(id);
+    }
+  }
+}
+
+void write1d(hid_t file, const std::string& path, hid_t memType, hid_t fileType,
+             const void* data, std::size_t n, const std::string& fileName) {
+  makeParents(file, path);
+  hsize_t dims[1] = {n};
+  hid_t space = H5Screate_simple(1, dims, nullptr);
+  hid_t ds = H5Dcreate2(file, path.c_str(), fileType, space, H5P_DEFAULT, H5P_DEFAULT,
+                        H5P_DEFAULT);
+  if (ds < 0) {
+    H5Sclose(space);
+    throw IoError(fileName + ": cannot create dataset " + path);
+  }
+  if (n > 0) H5Dwrite(ds, memType, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+  H5Dclose(ds);
+  H5Sclose(space);
+  H5Fflush(file, H5F_SCOPE_GLOBAL);
+}
+
+}  // namespace
+
+SeriesWriter::SeriesWriter(std::string h5Path, std::string group,
+                           std::vector<std::string> columns)
+    : path_(std::move(h5Path)), columns_(std::move(columns)) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  file_ = H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (file_ < 0) throw IoError(path_ + ": cannot create the file (is the directory writable?)");
+  group_ = H5Gcreate2(file_, ("/" + group).c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  for (const auto& c : columns_) {
+    hsize_t dims[1] = {0}, maxDims[1] = {H5S_UNLIMITED}, chunk[1] = {256};
+    hid_t space = H5Screate_simple(1, dims, maxDims);
+    hid_t props = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(props, 1, chunk);
+    hid_t ds = H5Dcreate2(group_, c.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, props,
+                          H5P_DEFAULT);
+    H5Pclose(props);
+    H5Sclose(space);
+    if (ds < 0) throw IoError(path_ + ": cannot create dataset " + c);
+    datasets_.push_back(ds);
+  }
+  H5Fflush(file_, H5F_SCOPE_GLOBAL);
+}
+
+SeriesWriter::~SeriesWriter() {
+  for (auto d : datasets_) H5Dclose(d);
+  if (group_ >= 0) H5Gclose(group_);
+  if (file_ >= 0) H5Fclose(file_);
+}
+
+void SeriesWriter::append(const std::vector<double>& row) {
+  if (row.size() != columns_.size())
+    throw std::logic_error("SeriesWriter::append: row size does not match the columns");
+  hsize_t newSize[1] = {rows_ + 1}, start[1] = {rows_}, count[1] = {1};
+  for (std::size_t c = 0; c < columns_.size(); ++c) {
+    hid_t ds = datasets_[c];
+    H5Dset_extent(ds, newSize);
+    hid_t fileSpace = H5Dget_space(ds);
+    H5Sselect_hyperslab(fileSpace, H5S_SELECT_SET, start, nullptr, count, nullptr);
+    hid_t memSpace = H5Screate_simple(1, count, nullptr);
+    herr_t rc = H5Dwrite(ds, H5T_NATIVE_DOUBLE, memSpace, fileSpace, H5P_DEFAULT, &row[c]);
+    H5Sclose(memSpace);
+    H5Sclose(fileSpace);
+    if (rc < 0) throw IoError(path_ + ": cannot append to " + columns_[c] + " (disk full?)");
+  }
+  ++rows_;
+  H5Fflush(file_, H5F_SCOPE_GLOBAL);
+}
+
+void SeriesWriter::setAttribute(const std::string& name, double value) {
+  if (H5Aexists(group_, name.c_str()) > 0) H5Adelete(group_, name.c_str());
+  hid_t space = H5Screate(H5S_SCALAR);
+  hid_t a = H5Acreate2(group_, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a, H5T_NATIVE_DOUBLE, &value);
+  H5Aclose(a);
+  H5Sclose(space);
+  H5Fflush(file_, H5F_SCOPE_GLOBAL);
+}
+
+void SeriesWriter::setAttribute(const std::string& name, const std::string& value) {
+  if (H5Aexists(group_, name.c_str()) > 0) H5Adelete(group_, name.c_str());
+  hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, value.size() + 1);
+  hid_t space = H5Screate(H5S_SCALAR);
+  hid_t a = H5Acreate2(group_, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a, type, value.c_str());
+  H5Aclose(a);
+  H5Sclose(space);
+  H5Tclose(type);
+  H5Fflush(file_, H5F_SCOPE_GLOBAL);
+}
+
+void SeriesWriter::writeArray(const std::string& path, const std::vector<double>& v) {
+  write1d(file_, path, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, v.data(), v.size(), path_);
+}
+void SeriesWriter::writeArray(const std::string& path, const std::vector<long long>& v) {
+  write1d(file_, path, H5T_NATIVE_LLONG, H5T_STD_I64LE, v.data(), v.size(), path_);
+}
+
+}  // namespace sphdem::output

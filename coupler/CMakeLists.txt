@@ -1,0 +1,21 @@
+# sphdem_participant: the adapter API another code links to take part (proto + ZeroMQ only).
+add_library(sphdem_participant
+  participant/Channel.cpp
+  participant/InterfaceData.cpp
+  participant/Messages.cpp
+  participant/Participant.cpp)
+target_include_directories(sphdem_participant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/participant)
+target_link_libraries(sphdem_participant PUBLIC sphdem_proto PRIVATE cppzmq)
+
+# sphdem_case_participant: builds a Participant from our case files (for fluid_sph, solid_dem).
+add_library(sphdem_case_participant adapter/CaseParticipant.cpp)
+target_include_directories(sphdem_case_participant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/adapter)
+target_link_libraries(sphdem_case_participant PUBLIC sphdem_participant sphdem_common)
+
+# coupler_lib: the hub (handshake, window scheme, checks, exchange record).
+add_library(coupler_lib hub/Coupler.cpp hub/ExchangeRecord.cpp)
+target_include_directories(coupler_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/hub)
+target_link_libraries(coupler_lib PUBLIC sphdem_participant sphdem_common PRIVATE cppzmq)
+
+add_executable(coupler main.cpp)
+target_link_libraries(coupler PRIVATE coupler_lib CLI11::CLI11)

@@ -1,0 +1,227 @@
+#include "Coupler.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <spdlog/spdlog.h>
+
+#include "Channel.hpp"
+#include "ExchangeRecord.hpp"
+#include "Messages.hpp"
+#include "Protocol.hpp"
+
+namespace sphdem::coupling {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string roleOf(v1::Role r) {
+  return r == v1::ROLE_FLUID ? "fluid" : r == v1::ROLE_SOLID ? "solid" : "unspecified";
+}
+
+}  // namespace
+
+std::uint64_t windowCount(double start, double end, double window) {
+  double n = (end - start) / window;
+  double rounded = std::round(n);
+  if (std::abs(n - rounded) < 1e-9 * std::max(1.0, rounded)) return static_cast<std::uint64_t>(rounded);
+  return static_cast<std::uint64_t>(std::ceil(n));
+}
+
+Coupler::Coupler(CouplerOptions options) : options_(std::move(options)) {
+  if (!(options_.windowSize > 0) || !(options_.endTime > options_.startTime))
+    throw CouplingError("coupler: window size must be > 0 and end time after start time");
+  windows_ = windowCount(options_.startTime, options_.endTime, options_.windowSize);
+}
+
+Coupler::~Coupler() = default;
+
+void Coupler::stopAll(const std::string& reason) noexcept {
+  if (!channel_) return;
+  for (const char* peer : {"fluid", "solid"}) {
+    try {
+      v1::Envelope e;
+      e.mutable_stop()->set_reason(reason);
+      channel_->send(e, peer);
+    } catch (...) {
+      // The peer is gone already; nothing to tell it.
+    }
+  }
+}
+
+void Coupler::receiveFrom(const std::string& from, int expected, const char* what,
+                          void* out) {
+  auto* envelope = static_cast<v1::Envelope*>(out);
+  const auto timeout = std::chrono::milliseconds(
+      static_cast<long long>(std::llround(options_.timeoutSeconds * 1000.0)));
+  auto deadline = Clock::now() + timeout;
+  for (;;) {
+    auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+    auto r = channel_->receive(std::max(left, std::chrono::milliseconds(0)));
+    if (!r)
+      throw PeerError("coupler: no " + std::string(what) + " from the " + from + " (" +
+                      (from == "fluid" ? fluidName_ : solidName_) + ") within " +
+                      std::to_string(options_.timeoutSeconds) + " s: it is dead or hung");
+    auto& e = r->envelope;
+    if (e.protocol_version() != kProtocolVersion)
+      throw CouplingError("coupler: the " + r->from + " sent protocol version " +
+                          std::to_string(e.protocol_version()) + ", expected " +
+                          std::to_string(kProtocolVersion));
+    if (e.body_case() == v1::Envelope::kError)
+      throw PeerError("coupler: the " + r->from + " (" + e.error().participant() +
+                      ") failed: " + e.error().reason());
+    if (e.body_case() == v1::Envelope::kHeartbeat) {
+      if (r->from == from) deadline = Clock::now() + timeout;
+      continue;
+    }
+    if (r->from != from)
+      throw CouplingError("coupler: unexpected " + bodyName(e) + " from the " + r->from +
+                          " while waiting for " + what + " from the " + from);
+    if (static_cast<int>(e.body_case()) != expected)
+      throw CouplingError("coupler: expected " + std::string(what) + " from the " + from +
+                          ", got " + bodyName(e) + " (messages out of order)");
+    *envelope = std::move(e);
+    return;
+  }
+}
+
+void Coupler::handshake() {
+  bool seenFluid = false, seenSolid = false;
+  const auto timeout = std::chrono::milliseconds(
+      static_cast<long long>(std::llround(options_.timeoutSeconds * 1000.0)));
+  auto deadline = Clock::now() + timeout;
+  while (!(seenFluid && seenSolid)) {
+    auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+    auto r = channel_->receive(std::max(left, std::chrono::milliseconds(0)));
+    if (!r)
+      throw PeerError(std::string("coupler: no Hello from the ") +
+                      (!seenFluid && !seenSolid ? "fluid and the solid"
+                       : !seenFluid             ? "fluid"
+                                                : "solid") +
+                      " within " + std::to_string(options_.timeoutSeconds) +
+                      " s at " + options_.endpoint + ": did it start, with the same endpoint?");
+    auto refuse = [&](const std::string& why) {
+      v1::Envelope e;
+      e.mutable_error()->set_participant("coupler");
+      e.mutable_error()->set_reason(why);
+      try {
+        channel_->send(e, r->from);
+      } catch (...) {
+      }
+      throw CouplingError("coupler: refused the " + r->from + ": " + why);
+    };
+    const auto& e = r->envelope;
+    if (e.protocol_version() != kProtocolVersion)
+      refuse("protocol version " + std::to_string(e.protocol_version()) +
+             " is not supported; this coupler speaks version " +
+             std::to_string(kProtocolVersion));
+    if (e.body_case() != v1::Envelope::kHello)
+      refuse("the first message must be Hello, got " + bodyName(e));
+    const auto& h = e.hello();
+    std::string role = roleOf(h.role());
+    if (role != r->from)
+      refuse("role '" + role + "' does not match the connection's routing id '" + r->from +
+             "' (must be 'fluid' or 'solid')");
+    if ((role == "fluid" && seenFluid) || (role == "solid" && seenSolid))
+      refuse("a " + role + " participant is already connected");
+    if (h.case_hash() != options_.caseHash)
+      refuse("case hash " + h.case_hash() + " differs from the coupler's " + options_.caseHash +
+             ": the participants must be started with the same case file");
+    (role == "fluid" ? seenFluid : seenSolid) = true;
+    (role == "fluid" ? fluidName_ : solidName_) = h.participant();
+    spdlog::info("{} connected as the {} ({})", h.participant(), role, h.program());
+  }
+  for (const char* peer : {"fluid", "solid"}) {
+    v1::Envelope e;
+    auto* w = e.mutable_welcome();
+    w->set_window_size(options_.windowSize);
+    w->set_start_time(options_.startTime);
+    w->set_end_time(options_.endTime);
+    w->set_windows(windows_);
+    w->set_scheme("serial_explicit");
+    w->set_timeout_s(options_.timeoutSeconds);
+    channel_->send(e, peer);
+  }
+}
+
+void Coupler::runWindow(std::uint64_t n) {
+  v1::Envelope in;
+  // 1. solid -> coupler: the interface state at t_n.
+  receiveFrom("solid", v1::Envelope::kState, "InterfaceState", &in);
+  auto relayStart = Clock::now();
+  fromMessage(in.state(), state_);
+  WindowRecord w;
+  w.window = n;
+  w.time = options_.startTime + static_cast<double>(n) * options_.windowSize;
+  w.solidCompute = in.state().compute_s();
+  w.solidWait = in.state().wait_s();
+  if (state_.window != n)
+    throw CouplingError("coupler: InterfaceState from the solid is for window " +
+                        std::to_string(state_.window) + ", expected " + std::to_string(n));
+  validate(state_, "solid (" + solidName_ + ")");
+  // 2. coupler -> fluid.
+  in.mutable_state()->set_final_window(n + 1 == windows_);
+  channel_->send(in, "fluid");
+  double relay = std::chrono::duration<double>(Clock::now() - relayStart).count();
+  // 3. fluid -> coupler: window-averaged forces; the ids must be the state's.
+  receiveFrom("fluid", v1::Envelope::kForces, "InterfaceForces", &in);
+  relayStart = Clock::now();
+  fromMessage(in.forces(), forces_);
+  w.fluidCompute = in.forces().compute_s();
+  w.fluidWait = in.forces().wait_s();
+  if (forces_.window != n)
+    throw CouplingError("coupler: InterfaceForces from the fluid is for window " +
+                        std::to_string(forces_.window) + ", expected " + std::to_string(n));
+  validate(forces_, state_.ids, "fluid (" + fluidName_ + ")");
+  // Newton's third law: total force on the solid + total force of the solid on the fluid = 0.
+  for (std::size_t k = 0; k < forces_.size(); ++k) {
+    w.forceX += forces_.fx[k];
+    w.forceY += forces_.fy[k];
+  }
+  w.residual = std::hypot(w.forceX + forces_.reactionX, w.forceY + forces_.reactionY);
+  w.interfaceParticles = state_.size();
+  largestResidual_ = std::max(largestResidual_, w.residual);
+  // 4. coupler -> solid.
+  in.mutable_forces()->set_final_window(n + 1 == windows_);
+  channel_->send(in, "solid");
+  relay += std::chrono::duration<double>(Clock::now() - relayStart).count();
+  w.relaySeconds = relay;
+  if (record_) record_->append(w, state_, forces_);
+  if (onWindow_) onWindow_(w);
+}
+
+void Coupler::farewell() {
+  bool fluidDone = false, solidDone = false;
+  while (!(fluidDone && solidDone)) {
+    v1::Envelope e;
+    const std::string who = !fluidDone ? "fluid" : "solid";
+    receiveFrom(who, v1::Envelope::kGoodbye, "Goodbye", &e);
+    (who == "fluid" ? fluidDone : solidDone) = true;
+    if (record_) {
+      record_->setAttribute(who + "_compute_s", e.goodbye().compute_s());
+      record_->setAttribute(who + "_wait_s", e.goodbye().wait_s());
+    }
+  }
+}
+
+void Coupler::run() {
+  try {
+    channel_ = std::make_unique<Channel>(Channel::Kind::Router, options_.endpoint);
+    if (!options_.recordPath.empty()) {
+      record_ = std::make_unique<ExchangeRecord>(options_.recordPath, options_.recordMessages);
+      record_->setAttribute("case_hash", options_.caseHash);
+      record_->setAttribute("window_size", options_.windowSize);
+      record_->setAttribute("protocol_version", static_cast<double>(kProtocolVersion));
+    }
+    spdlog::info("coupler listening at {}: {} windows of {} s", options_.endpoint, windows_,
+                 options_.windowSize);
+    handshake();
+    for (std::uint64_t n = 0; n < windows_; ++n) runWindow(n);
+    farewell();
+    if (record_) record_->setAttribute("largest_residual", largestResidual_);
+  } catch (const std::exception& e) {
+    stopAll(e.what());
+    throw;
+  }
+}
+
+}  // namespace sphdem::coupling

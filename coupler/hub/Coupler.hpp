@@ -1,0 +1,73 @@
+#pragma once
+// The hub of a coupled run: binds the endpoint, handshakes the fluid and the solid, runs the
+// serial-explicit window scheme, relays and checks interface data, records every window, and
+// stops both sides cleanly when anything fails.
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "InterfaceData.hpp"
+
+namespace sphdem::coupling {
+
+class Channel;
+class ExchangeRecord;
+
+struct CouplerOptions {
+  std::string endpoint;
+  std::string caseHash;
+  double windowSize = 1e-4;  // s
+  double startTime = 0.0;    // s
+  double endTime = 0.0;      // s
+  double timeoutSeconds = 60;
+  std::string recordPath;    // coupling.h5; empty = no record
+  bool recordMessages = false;
+};
+
+/// Per-window figures, as recorded.
+struct WindowRecord {
+  std::uint64_t window = 0;
+  double time = 0;
+  std::size_t interfaceParticles = 0;
+  double forceX = 0, forceY = 0;  // N, total fluid force on the solid
+  double residual = 0;            // N, |sum f_solid + sum f_fluid-from-solid|
+  double fluidCompute = 0, fluidWait = 0, solidCompute = 0, solidWait = 0;  // s
+  double relaySeconds = 0;        // coupler's own time to check and forward
+};
+
+class Coupler {
+ public:
+  explicit Coupler(CouplerOptions options);
+  ~Coupler();
+  /// Runs the whole coupled simulation. Throws CouplingError/PeerError naming the failing side
+  /// after telling the other side to stop.
+  void run();
+  /// Called after each window (progress line, tests).
+  void onWindow(std::function<void(const WindowRecord&)> f) { onWindow_ = std::move(f); }
+  double largestResidual() const { return largestResidual_; }
+  std::uint64_t windows() const { return windows_; }
+
+ private:
+  void handshake();
+  void runWindow(std::uint64_t n);
+  void farewell();
+  /// Receives the next message that `from` must send (body `expected`), failing on a timeout,
+  /// an Error, a message from the other side that is not a heartbeat, or a wrong body.
+  void receiveFrom(const std::string& from, int expected, const char* what, void* envelope);
+  void stopAll(const std::string& reason) noexcept;
+
+  CouplerOptions options_;
+  std::unique_ptr<Channel> channel_;
+  std::unique_ptr<ExchangeRecord> record_;
+  std::uint64_t windows_ = 0;
+  std::string fluidName_ = "fluid", solidName_ = "solid";
+  InterfaceState state_;
+  InterfaceForces forces_;
+  double largestResidual_ = 0;
+  std::function<void(const WindowRecord&)> onWindow_;
+};
+
+/// ceil((end - start) / window), robust to round-off when the ratio is an integer.
+std::uint64_t windowCount(double start, double end, double window);
+
+}  // namespace sphdem::coupling

@@ -1,0 +1,28 @@
+#pragma once
+// coupling.h5: what crossed the interface, one row per window (/windows/<column>), and
+// optionally every message in full (/messages/wNNNNNN/...) for replay.
+#include <memory>
+#include <string>
+
+#include "Coupler.hpp"
+
+namespace sphdem::output {
+class SeriesWriter;
+}
+
+namespace sphdem::coupling {
+
+class ExchangeRecord {
+ public:
+  ExchangeRecord(const std::string& path, bool recordMessages);
+  ~ExchangeRecord();
+  void append(const WindowRecord& w, const InterfaceState& s, const InterfaceForces& f);
+  void setAttribute(const std::string& name, double value);
+  void setAttribute(const std::string& name, const std::string& value);
+
+ private:
+  std::unique_ptr<output::SeriesWriter> series_;
+  bool recordMessages_;
+};
+
+}  // namespace sphdem::coupling

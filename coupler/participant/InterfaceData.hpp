@@ -1,0 +1,49 @@
+#pragma once
+// The data that crosses the interface each window, as plain arrays (the solvers never see
+// protobuf). Arrays are parallel: index k describes the particle ids[k].
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace sphdem::coupling {
+
+/// Solid interface particles at the start of a window (t_n).
+struct InterfaceState {
+  std::uint64_t window = 0;
+  double time = 0.0;
+  std::vector<std::int64_t> ids;
+  std::vector<double> x, y;    // m
+  std::vector<double> vx, vy;  // m/s
+  std::vector<double> radius;  // m
+  bool finalWindow = false;
+  std::size_t size() const { return ids.size(); }
+  void resize(std::size_t n) {
+    ids.resize(n);
+    x.resize(n);
+    y.resize(n);
+    vx.resize(n);
+    vy.resize(n);
+    radius.resize(n);
+  }
+};
+
+/// Window-averaged fluid force on each interface particle (same ids, same order as the state).
+struct InterfaceForces {
+  std::uint64_t window = 0;
+  double time = 0.0;
+  std::vector<std::int64_t> ids;
+  std::vector<double> fx, fy;    // N
+  double reactionX = 0.0;        // N, sum of the forces the solid applied on the fluid
+  double reactionY = 0.0;
+  bool finalWindow = false;
+  std::size_t size() const { return ids.size(); }
+};
+
+/// Throws CouplingError naming `from`, the field and the offending index if the arrays differ
+/// in length, an id repeats or a value is not finite.
+void validate(const InterfaceState& s, const std::string& from);
+/// As above, and the ids must equal `expectedIds` element by element.
+void validate(const InterfaceForces& f, const std::vector<std::int64_t>& expectedIds,
+              const std::string& from);
+
+}  // namespace sphdem::coupling

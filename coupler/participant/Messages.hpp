@@ -1,0 +1,13 @@
+#pragma once
+// Conversion between the plain interface structs and their protobuf messages.
+#include "InterfaceData.hpp"
+#include "coupling.pb.h"
+
+namespace sphdem::coupling {
+
+void toMessage(const InterfaceState& s, v1::InterfaceState& m);
+void fromMessage(const v1::InterfaceState& m, InterfaceState& s);
+void toMessage(const InterfaceForces& f, v1::InterfaceForces& m);
+void fromMessage(const v1::InterfaceForces& m, InterfaceForces& f);
+
+}  // namespace sphdem::coupling

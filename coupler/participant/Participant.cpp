@@ -1,0 +1,249 @@
+#include "Participant.hpp"
+
+#include <cmath>
+
+#include "Channel.hpp"
+#include "Messages.hpp"
+
+namespace sphdem::coupling {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+// A step that leaves less than this fraction of the window counts as reaching its end.
+constexpr double kWindowTolerance = 1e-9;
+
+const char* phaseName(int p) {
+  static const char* names[] = {"before initialize()", "at a window start",
+                                "after writeState()",  "inside a window",
+                                "at a window end",     "after the last window"};
+  return names[p];
+}
+
+}  // namespace
+
+Participant::Participant(ParticipantOptions options) : options_(std::move(options)) {}
+Participant::~Participant() = default;
+
+void Participant::expectPhase(Phase p, const char* call) const {
+  if (phase_ != p)
+    throw CouplingError(std::string("Participant '") + options_.name + "': " + call +
+                        " called " + phaseName(static_cast<int>(phase_)) + "; it belongs " +
+                        phaseName(static_cast<int>(p)));
+}
+
+void Participant::receiveInto(void* out, int expectedBody, const char* what) {
+  auto* envelope = static_cast<v1::Envelope*>(out);
+  sinceLast_.computeSeconds += secondsSince(lastMark_);
+  auto waitStart = Clock::now();
+  const auto timeout = std::chrono::milliseconds(
+      static_cast<long long>(std::llround(options_.timeoutSeconds * 1000.0)));
+  auto deadline = waitStart + timeout;
+  for (;;) {
+    auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+    auto r = channel_->receive(std::max(left, std::chrono::milliseconds(0)));
+    if (!r)
+      throw PeerError("Participant '" + options_.name + "': no " + what + " from the coupler at " +
+                      channel_->endpoint() + " within " + std::to_string(options_.timeoutSeconds) +
+                      " s; the coupler (or the " +
+                      (options_.role == Role::Fluid ? "solid" : "fluid") +
+                      " behind it) is dead or hung");
+    auto& e = r->envelope;
+    if (e.protocol_version() != kProtocolVersion)
+      throw CouplingError("Participant '" + options_.name + "': the coupler speaks protocol " +
+                          std::to_string(e.protocol_version()) + ", this library speaks " +
+                          std::to_string(kProtocolVersion));
+    if (e.body_case() == v1::Envelope::kHeartbeat) {
+      deadline = Clock::now() + timeout;  // alive: extend the deadline
+      continue;
+    }
+    if (e.body_case() == v1::Envelope::kStop)
+      throw PeerError("Participant '" + options_.name + "': the coupler stopped the run: " +
+                      e.stop().reason());
+    if (e.body_case() == v1::Envelope::kError)
+      throw CouplingError("Participant '" + options_.name + "': the coupler refused: " +
+                          e.error().reason());
+    if (static_cast<int>(e.body_case()) != expectedBody)
+      throw CouplingError("Participant '" + options_.name + "': expected " + what +
+                          " from the coupler, got " + bodyName(e));
+    *envelope = std::move(e);
+    break;
+  }
+  sinceLast_.waitSeconds += secondsSince(waitStart);
+  lastMark_ = Clock::now();
+}
+
+void Participant::noteExchange() {
+  total_.computeSeconds += sinceLast_.computeSeconds;
+  total_.waitSeconds += sinceLast_.waitSeconds;
+  sinceLast_ = Timing{};
+}
+
+void Participant::initialize() {
+  expectPhase(Phase::Created, "initialize()");
+  channel_ = std::make_unique<Channel>(Channel::Kind::Dealer, options_.endpoint,
+                                       roleName(options_.role));
+  lastMark_ = Clock::now();
+  v1::Envelope hello;
+  auto* h = hello.mutable_hello();
+  h->set_participant(options_.name);
+  h->set_role(options_.role == Role::Fluid ? v1::ROLE_FLUID : v1::ROLE_SOLID);
+  h->set_case_hash(options_.caseHash);
+  h->set_program(options_.program);
+  channel_->send(hello);
+  v1::Envelope welcome;
+  receiveInto(&welcome, v1::Envelope::kWelcome, "Welcome");
+  const auto& w = welcome.welcome();
+  if (!(w.window_size() > 0) || !(w.end_time() > w.start_time()) || w.windows() == 0)
+    throw CouplingError("Participant '" + options_.name +
+                        "': invalid Welcome (window_size, start_time, end_time, windows)");
+  windowSize_ = w.window_size();
+  startTime_ = w.start_time();
+  endTime_ = w.end_time();
+  windows_ = w.windows();
+  window_ = 0;
+  elapsedInWindow_ = 0;
+  phase_ = Phase::WindowStart;
+  noteExchange();
+}
+
+bool Participant::isCouplingOngoing() const {
+  return phase_ != Phase::Done && phase_ != Phase::Created;
+}
+
+double Participant::time() const {
+  return startTime_ + static_cast<double>(window_) * windowSize_ + elapsedInWindow_;
+}
+
+double Participant::maxTimeStepSize() const {
+  return std::max(windowSize_ - elapsedInWindow_, 0.0);
+}
+
+bool Participant::isWindowStart() const { return phase_ == Phase::WindowStart; }
+bool Participant::isWindowComplete() const { return phase_ == Phase::WindowComplete; }
+
+void Participant::writeState(const InterfaceState& state) {
+  if (options_.role != Role::Solid)
+    throw CouplingError("Participant '" + options_.name + "': writeState() is the solid's call");
+  expectPhase(Phase::WindowStart, "writeState()");
+  validate(state, std::string("local solid (") + options_.name + ")");
+  v1::Envelope e;
+  auto* m = e.mutable_state();
+  InterfaceState s = state;
+  s.window = window_;
+  s.time = time();
+  toMessage(s, *m);
+  sinceLast_.computeSeconds += secondsSince(lastMark_);
+  lastMark_ = Clock::now();
+  m->set_compute_s(sinceLast_.computeSeconds);
+  m->set_wait_s(sinceLast_.waitSeconds);
+  channel_->send(e);
+  stateIds_ = state.ids;
+  phase_ = Phase::AwaitForces;
+}
+
+InterfaceForces Participant::readForces() {
+  if (options_.role != Role::Solid)
+    throw CouplingError("Participant '" + options_.name + "': readForces() is the solid's call");
+  expectPhase(Phase::AwaitForces, "readForces()");
+  noteExchange();
+  v1::Envelope e;
+  receiveInto(&e, v1::Envelope::kForces, "InterfaceForces");
+  InterfaceForces f;
+  fromMessage(e.forces(), f);
+  if (f.window != window_)
+    throw CouplingError("InterfaceForces from the coupler: window " + std::to_string(f.window) +
+                        ", expected " + std::to_string(window_));
+  validate(f, stateIds_, "coupler");
+  phase_ = Phase::Stepping;
+  return f;
+}
+
+InterfaceState Participant::readState() {
+  if (options_.role != Role::Fluid)
+    throw CouplingError("Participant '" + options_.name + "': readState() is the fluid's call");
+  expectPhase(Phase::WindowStart, "readState()");
+  v1::Envelope e;
+  receiveInto(&e, v1::Envelope::kState, "InterfaceState");
+  InterfaceState s;
+  fromMessage(e.state(), s);
+  if (s.window != window_)
+    throw CouplingError("InterfaceState from the coupler: window " + std::to_string(s.window) +
+                        ", expected " + std::to_string(window_));
+  validate(s, "coupler");
+  stateIds_ = s.ids;
+  phase_ = Phase::Stepping;
+  return s;
+}
+
+void Participant::writeForces(const InterfaceForces& forces) {
+  if (options_.role != Role::Fluid)
+    throw CouplingError("Participant '" + options_.name + "': writeForces() is the fluid's call");
+  expectPhase(Phase::WindowComplete, "writeForces()");
+  InterfaceForces f = forces;
+  f.window = window_;
+  f.time = startTime_ + static_cast<double>(window_) * windowSize_;
+  validate(f, stateIds_, std::string("local fluid (") + options_.name + ")");
+  v1::Envelope e;
+  auto* m = e.mutable_forces();
+  toMessage(f, *m);
+  sinceLast_.computeSeconds += secondsSince(lastMark_);
+  lastMark_ = Clock::now();
+  m->set_compute_s(sinceLast_.computeSeconds);
+  m->set_wait_s(sinceLast_.waitSeconds);
+  channel_->send(e);
+  noteExchange();
+  windowDone();
+}
+
+void Participant::windowDone() {
+  ++window_;
+  elapsedInWindow_ = 0;
+  phase_ = window_ >= windows_ ? Phase::Done : Phase::WindowStart;
+}
+
+void Participant::advance(double dt) {
+  expectPhase(Phase::Stepping, "advance()");
+  if (!(dt > 0) || dt > maxTimeStepSize() * (1 + 1e-12) + 1e-300)
+    throw CouplingError("Participant '" + options_.name + "': advance(" + std::to_string(dt) +
+                        ") outside (0, maxTimeStepSize() = " + std::to_string(maxTimeStepSize()) +
+                        "]");
+  elapsedInWindow_ += dt;
+  if (elapsedInWindow_ >= windowSize_ * (1 - kWindowTolerance)) {
+    elapsedInWindow_ = windowSize_;
+    if (options_.role == Role::Fluid)
+      phase_ = Phase::WindowComplete;
+    else
+      windowDone();
+  }
+}
+
+void Participant::finalize() {
+  if (!channel_) return;
+  if (phase_ != Phase::Done) {
+    reportError("finalize() before the last window (at window " + std::to_string(window_) + ")");
+    phase_ = Phase::Done;
+    return;
+  }
+  v1::Envelope e;
+  auto* g = e.mutable_goodbye();
+  g->set_participant(options_.name);
+  g->set_compute_s(total_.computeSeconds);
+  g->set_wait_s(total_.waitSeconds);
+  channel_->send(e);
+}
+
+void Participant::reportError(const std::string& reason) noexcept {
+  if (!channel_) return;
+  try {
+    v1::Envelope e;
+    e.mutable_error()->set_participant(options_.name);
+    e.mutable_error()->set_reason(reason);
+    channel_->send(e);
+  } catch (...) {
+  }
+}
+
+}  // namespace sphdem::coupling

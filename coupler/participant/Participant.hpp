@@ -1,0 +1,108 @@
+#pragma once
+// The adapter API a solver uses to take part in a coupled run, modelled on preCICE's
+// Participant (v3). It hides ZeroMQ and protobuf, validates every message it receives, and
+// never blocks forever: every receive has a deadline, after which the silent peer is named in
+// a PeerError.
+//
+// Serial-explicit window n (t_n -> t_n+1):
+//   solid:  writeState(state at t_n); forces = readForces(); step to t_n+1 (advance(dt)...)
+//   fluid:  state = readState(); step to t_n+1 (advance(dt)...); writeForces(window average)
+//
+// Solid loop:                                   Fluid loop:
+//   p.initialize();                               p.initialize();
+//   while (p.isCouplingOngoing()) {               while (p.isCouplingOngoing()) {
+//     if (p.isWindowStart()) {                      if (p.isWindowStart()) s.setStructure(p.readState());
+//       p.writeState(s.interfaceState());           double dt = std::min(p.maxTimeStepSize(), s.dt());
+//       s.setFluidForces(p.readForces());           s.step(dt); p.advance(dt);
+//     }                                             if (p.isWindowComplete())
+//     double dt = std::min(p.maxTimeStepSize(),       p.writeForces(s.structureForces());
+//                          s.stableTimeStep());     }
+//     s.step(dt); p.advance(dt);                  p.finalize();
+//   }
+//   p.finalize();
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "InterfaceData.hpp"
+#include "Protocol.hpp"
+
+namespace sphdem::coupling {
+
+class Channel;
+
+struct ParticipantOptions {
+  std::string name;            // for logs and the record, e.g. "fluid_sph"
+  Role role = Role::Fluid;
+  std::string endpoint;        // e.g. "ipc://runs/gate/coupler.ipc" or "tcp://host:5555"
+  std::string caseHash;        // must equal the coupler's
+  double timeoutSeconds = 60;  // deadline of every receive
+  std::string program = "sphdem";
+};
+
+/// Compute and wait time, as measured by the participant.
+struct Timing {
+  double computeSeconds = 0;  // between receives, i.e. the solver's work
+  double waitSeconds = 0;     // blocked waiting for the coupler
+};
+
+class Participant {
+ public:
+  explicit Participant(ParticipantOptions options);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  /// Connects, sends Hello and waits for Welcome (the window schedule). Throws CouplingError if
+  /// the coupler refuses (wrong version, role or case) and PeerError if it does not answer.
+  void initialize();
+  bool isCouplingOngoing() const;
+  /// Time left in the current window: the largest step the solver may take.
+  double maxTimeStepSize() const;
+  double windowSize() const { return windowSize_; }
+  double time() const;
+  std::uint64_t window() const { return window_; }
+  double endTime() const { return endTime_; }
+
+  /// At the start of a window, before its exchange.
+  bool isWindowStart() const;
+  /// The window's time has been reached (fluid: write the forces now).
+  bool isWindowComplete() const;
+
+  /// Solid: sends the interface state at the start of the window.
+  void writeState(const InterfaceState& state);
+  /// Solid: the fluid's forces for this window (ids and order of the state just written).
+  InterfaceForces readForces();
+  /// Fluid: the solid's interface state for this window.
+  InterfaceState readState();
+  /// Fluid: sends the window-averaged forces, in the ids and order of readState().
+  void writeForces(const InterfaceForces& forces);
+  /// Moves time on by dt (at most maxTimeStepSize()).
+  void advance(double dt);
+  /// Says Goodbye (after the last window) or, if called early, Error with `reason`.
+  void finalize();
+  /// Tells the coupler this side failed, so it can stop the other one (best effort).
+  void reportError(const std::string& reason) noexcept;
+  Timing timing() const { return total_; }
+
+ private:
+  enum class Phase { Created, WindowStart, AwaitForces, Stepping, WindowComplete, Done };
+  void expectPhase(Phase p, const char* call) const;
+  /// Receives the next message for us, answering Stop/Error with a PeerError.
+  void receiveInto(void* envelope, int expectedBody, const char* what);
+  void windowDone();
+  void noteExchange();
+
+  ParticipantOptions options_;
+  std::unique_ptr<Channel> channel_;
+  Phase phase_ = Phase::Created;
+  double windowSize_ = 0, startTime_ = 0, endTime_ = 0;
+  std::uint64_t windows_ = 0, window_ = 0;
+  double elapsedInWindow_ = 0;
+  std::vector<std::int64_t> stateIds_;
+  Timing sinceLast_;
+  Timing total_;
+  std::chrono::steady_clock::time_point lastMark_;
+};
+
+}  // namespace sphdem::coupling

@@ -1,0 +1,29 @@
+#pragma once
+// Protocol constants and the error types of the participant library. The library depends on
+// the generated protobuf code and ZeroMQ only, so another code can link it without our solvers.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace sphdem::coupling {
+
+/// Bumped on any change of message meaning; a peer with another version is refused (see
+/// proto/README.md, "Versioning").
+inline constexpr std::uint32_t kProtocolVersion = 1;
+
+enum class Role { Fluid, Solid };
+inline const char* roleName(Role r) { return r == Role::Fluid ? "fluid" : "solid"; }
+
+/// A coupling failure: a peer's invalid message, a refused handshake, a misuse of the lifecycle.
+class CouplingError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A peer that did not answer within the deadline (dead or hung), or that told us to stop.
+class PeerError : public CouplingError {
+ public:
+  using CouplingError::CouplingError;
+};
+
+}  // namespace sphdem::coupling
