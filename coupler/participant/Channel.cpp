@@ -25,7 +25,7 @@ Channel::Channel(Kind kind, const std::string& endpoint, const std::string& iden
     : context_(std::make_unique<zmq::context_t>(1)), kind_(kind), endpoint_(endpoint) {
   socket_ = std::make_unique<zmq::socket_t>(
       *context_, kind == Kind::Router ? zmq::socket_type::router : zmq::socket_type::dealer);
-  socket_->set(zmq::sockopt::linger, 2000);  // let a final Stop/Goodbye leave on close
+  socket_->set(zmq::sockopt::linger, 1000);  // let a final Stop/Goodbye leave on close (bounded)
   try {
     if (kind == Kind::Router) {
       socket_->set(zmq::sockopt::router_mandatory, 1);  // sending to an unknown peer fails loudly

@@ -1,0 +1,202 @@
+// The coupler with two in-process participants: the window scheme, the third-law residual,
+// the record, and the refusals and failures named by their messages.
+#include <hdf5.h>
+
+#include <cmath>
+#include <zmq.hpp>
+
+#include "CouplerFixture.hpp"
+#include "common/output/FrameWriter.hpp"
+#include "coupling.pb.h"
+
+namespace sphdem::coupling::testing {
+namespace {
+
+/// A solid of three particles moving at constant velocity; it checks that it gets back the
+/// forces the fluid computed for the state it sent.
+void runSolid(const ParticipantOptions& o, std::vector<double>* receivedFx) {
+  Participant p(o);
+  p.initialize();
+  double x0 = 0.1;
+  while (p.isCouplingOngoing()) {
+    if (p.isWindowStart()) {
+      InterfaceState s;
+      s.ids = {7, 3, 11};
+      double t = p.time();
+      s.x = {x0 + t, x0 + 0.01 + t, x0 + 0.02 + t};
+      s.y = {0.0, 0.01, 0.02};
+      s.vx = {1.0, 1.0, 1.0};
+      s.vy = {0.0, 0.0, 0.0};
+      s.radius = {0.005, 0.005, 0.005};
+      p.writeState(s);
+      InterfaceForces f = p.readForces();
+      receivedFx->insert(receivedFx->end(), f.fx.begin(), f.fx.end());
+    }
+    // Subcycle: four steps per window.
+    p.advance(std::min(p.maxTimeStepSize(), p.windowSize() / 4));
+  }
+  p.finalize();
+}
+
+/// A fluid whose force on particle k is a spring towards x = 0 (f = -1000 x), with the
+/// reaction it felt reported as the exact opposite sum.
+void runFluid(const ParticipantOptions& o, std::vector<double>* sentFx) {
+  Participant p(o);
+  p.initialize();
+  InterfaceState s;
+  while (p.isCouplingOngoing()) {
+    if (p.isWindowStart()) s = p.readState();
+    p.advance(std::min(p.maxTimeStepSize(), p.windowSize() / 3));
+    if (p.isWindowComplete()) {
+      InterfaceForces f;
+      f.ids = s.ids;
+      f.fx.resize(s.size());
+      f.fy.assign(s.size(), 0.5);
+      for (std::size_t k = 0; k < s.size(); ++k) {
+        f.fx[k] = -1000.0 * s.x[k];
+        f.reactionX -= f.fx[k];
+        f.reactionY -= f.fy[k];
+      }
+      sentFx->insert(sentFx->end(), f.fx.begin(), f.fx.end());
+      p.writeForces(f);
+    }
+  }
+  p.finalize();
+}
+
+}  // namespace
+
+TEST_F(CouplerFixture, RelaysEveryWindowAndRecordsIt) {
+  auto o = couplerOptions(5);
+  Coupler coupler(o);
+  std::vector<WindowRecord> records;
+  coupler.onWindow([&](const WindowRecord& w) { records.push_back(w); });
+  auto hub = std::async(std::launch::async, [&] { coupler.run(); });
+  std::vector<double> received, sent;
+  auto solid = std::async(std::launch::async,
+                          [&] { runSolid(participantOptions(Role::Solid), &received); });
+  auto fluid = std::async(std::launch::async,
+                          [&] { runFluid(participantOptions(Role::Fluid), &sent); });
+  ASSERT_EQ(errorOf(solid), "");
+  ASSERT_EQ(errorOf(fluid), "");
+  ASSERT_EQ(errorOf(hub), "");
+
+  ASSERT_EQ(records.size(), 5u);
+  EXPECT_EQ(received, sent);  // bitwise: the coupler relays, it does not alter
+  ASSERT_EQ(sent.size(), 15u);
+  // The solid advanced: window 4 starts at t = 4 ms, so its first particle is at 0.104 m.
+  EXPECT_DOUBLE_EQ(sent[12], -1000.0 * (0.1 + 4e-3));
+  // Third law: the reaction is the exact negative sum, so the residual is round-off only
+  // (forces ~100 N, double precision: well under 1e-10 N).
+  EXPECT_LT(coupler.largestResidual(), 1e-10);
+  EXPECT_NEAR(records[0].forceY, 1.5, 1e-12);
+
+  // The record is written and readable: one row per window.
+  std::string rec = o.recordPath;
+  auto windows = output::readDataset(rec, "/windows/window");
+  auto fx = output::readDataset(rec, "/windows/force_x");
+  auto residual = output::readDataset(rec, "/windows/residual");
+  ASSERT_EQ(windows.size(), 5u);
+  EXPECT_DOUBLE_EQ(windows[4], 4);
+  EXPECT_NEAR(fx[0], sent[0] + sent[1] + sent[2], 1e-9);
+  EXPECT_LT(residual[4], 1e-10);
+  auto ids = output::readDataset(rec, "/messages/w000002/state/ids");
+  EXPECT_EQ(ids, (std::vector<double>{7, 3, 11}));
+  EXPECT_GE(output::readDataset(rec, "/windows/fluid_compute_s")[0], 0.0);
+}
+
+TEST_F(CouplerFixture, RefusesWrongProtocolVersion) {
+  auto hub = startCoupler(couplerOptions(2, 2.0));
+  zmq::context_t ctx;
+  zmq::socket_t s(ctx, zmq::socket_type::dealer);
+  s.set(zmq::sockopt::routing_id, "fluid");
+  s.set(zmq::sockopt::linger, 0);
+  s.connect(endpoint_);
+  v1::Envelope e;
+  e.set_protocol_version(99);
+  e.mutable_hello()->set_role(v1::ROLE_FLUID);
+  e.mutable_hello()->set_case_hash("abc123");
+  std::string bytes = e.SerializeAsString();
+  s.send(zmq::buffer(bytes));
+  zmq::message_t reply;
+  zmq::pollitem_t item{s.handle(), 0, ZMQ_POLLIN, 0};
+  ASSERT_EQ(zmq::poll(&item, 1, std::chrono::milliseconds(3000)), 1);
+  (void)s.recv(reply);
+  v1::Envelope answer;
+  ASSERT_TRUE(answer.ParseFromArray(reply.data(), static_cast<int>(reply.size())));
+  ASSERT_TRUE(answer.has_error());
+  EXPECT_NE(answer.error().reason().find("protocol version 99 is not supported"),
+            std::string::npos);
+  EXPECT_NE(errorOf(hub).find("refused the fluid: protocol version 99"), std::string::npos);
+}
+
+TEST_F(CouplerFixture, RefusesMismatchedCase) {
+  auto hub = startCoupler(couplerOptions(2, 2.0));
+  auto o = participantOptions(Role::Solid, 2.0);
+  o.caseHash = "other";
+  Participant p(o);
+  try {
+    p.initialize();
+    FAIL() << "initialize() accepted a mismatched case";
+  } catch (const CouplingError& e) {
+    EXPECT_NE(std::string(e.what()).find("case hash other differs"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_NE(errorOf(hub).find("the participants must be started with the same case file"),
+            std::string::npos);
+}
+
+TEST_F(CouplerFixture, RefusesForcesWithOtherIdsAndStopsTheSolid) {
+  auto hub = startCoupler(couplerOptions(3));
+  auto solid = std::async(std::launch::async, [&] {
+    std::vector<double> rx;
+    runSolid(participantOptions(Role::Solid), &rx);
+  });
+  Participant fluid(participantOptions(Role::Fluid));
+  fluid.initialize();
+  InterfaceState s = fluid.readState();
+  fluid.advance(fluid.maxTimeStepSize());
+  // Bypass the library's own check of the ids by sending raw bytes is not needed: the library
+  // refuses locally first, naming the field.
+  InterfaceForces bad;
+  bad.ids = {7, 3, 12};
+  bad.fx = {0, 0, 0};
+  bad.fy = {0, 0, 0};
+  try {
+    fluid.writeForces(bad);
+    FAIL() << "writeForces accepted ids that were not the state's";
+  } catch (const CouplingError& e) {
+    EXPECT_NE(std::string(e.what()).find("'ids' index 2 is 12 but the state sent id 11"),
+              std::string::npos)
+        << e.what();
+  }
+  fluid.reportError("fluid gave up: bad forces");
+  EXPECT_NE(errorOf(hub).find("the fluid (test_fluid) failed: fluid gave up"), std::string::npos);
+  EXPECT_NE(errorOf(solid).find("the coupler stopped the run"), std::string::npos);
+}
+
+TEST_F(CouplerFixture, SilentSolidIsNamedAfterTheDeadline) {
+  auto hub = startCoupler(couplerOptions(3, 0.5));
+  // The solid connects and then never sends its state.
+  Participant solid(participantOptions(Role::Solid));
+  Participant fluid(participantOptions(Role::Fluid));
+  auto fs = std::async(std::launch::async, [&] { solid.initialize(); });
+  fluid.initialize();
+  fs.get();
+  auto t0 = std::chrono::steady_clock::now();
+  std::string hubError = errorOf(hub);
+  double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_NE(hubError.find("no InterfaceState from the solid (test_solid) within 0.5"),
+            std::string::npos)
+      << hubError;
+  EXPECT_LT(waited, 3.0);  // the deadline (0.5 s), not a hang
+  // The fluid is told to stop rather than left waiting.
+  try {
+    fluid.readState();
+    FAIL() << "the fluid was not stopped";
+  } catch (const PeerError& e) {
+    EXPECT_NE(std::string(e.what()).find("stopped the run"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace sphdem::coupling::testing
