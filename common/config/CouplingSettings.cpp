@@ -16,6 +16,11 @@ void declare(Schema& s, CouplingSettings& c) {
       "Deadline of every receive; a peer silent for longer is reported dead");
   s.boolean("record_messages", c.recordMessages).doc(
       "Record every interface message in coupling.h5 (for replay)");
+  s.choice("fluid_program", c.fluidProgram, {"fluid_sph"})
+      .doc("Program scripts/run_coupled.sh starts as the fluid participant");
+  s.choice("solid_program", c.solidProgram, {"solid_dem", "lammps"})
+      .doc("Program scripts/run_coupled.sh starts as the solid participant (lammps: "
+           "solid_lammps/lammps_solid.py)");
 }
 
 std::string resolveEndpoint(const CouplingSettings& c, const std::string& runDirectory) {

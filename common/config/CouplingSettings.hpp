@@ -13,6 +13,8 @@ struct CouplingSettings {
   std::string endpoint = "ipc";      // "ipc" = ipc://<run dir>/coupler.ipc, or a full ZeroMQ URL
   double timeout = 60.0;             // s, deadline of every receive
   bool recordMessages = false;       // keep every message for replay
+  std::string fluidProgram = "fluid_sph";  // what the launch script starts as the fluid
+  std::string solidProgram = "solid_dem";  // ... and as the solid
 };
 
 void declare(Schema& s, CouplingSettings& c);
