@@ -1,0 +1,31 @@
+#pragma once
+// The standalone run: parse the case, build the solver, loop to end_time with the writers on
+// their schedules (frames, diagnostic probes, progress), write the summary. main() is a thin
+// command line over runCase().
+#include <string>
+
+#include "common/config/Schema.hpp"
+
+namespace sphdem::fluid {
+
+struct RunOptions {
+  std::string outDir;     // overrides [output] directory
+  double endTime = -1.0;  // overrides [case] end_time when >= 0
+};
+
+struct RunResult {
+  std::string runDir;
+  long long steps = 0;
+  std::size_t particles = 0;
+  double maxDensityFluctuation = 0;
+  double wallSeconds = 0;
+};
+
+/// Runs the case file at `path`. Writes <run dir>/fluid.h5, fluid.xmf, summary.json and a copy
+/// of the case. Throws ConfigError/IoError (user problems) and NumericalError.
+RunResult runCase(const std::string& path, const RunOptions& options);
+
+/// The Markdown reference of the sections fluid_sph reads.
+std::string configReference();
+
+}  // namespace sphdem::fluid

@@ -1,0 +1,423 @@
+#include "fluid_sph/FluidSolver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "common/Error.hpp"
+
+namespace sphdem::fluid {
+
+namespace {
+
+constexpr std::int32_t kFluid = static_cast<std::int32_t>(Kind::Fluid);
+constexpr std::int32_t kStructure = static_cast<std::int32_t>(Kind::Structure);
+
+double soundSpeedOf(const FluidParams& p, const GeometryInfo& g, double gravity) {
+  const double vMax =
+      p.referenceVelocity > 0 ? p.referenceVelocity : std::sqrt(2.0 * gravity * g.fluidDepth);
+  return Eos_Tait::soundSpeedFor(vMax, p.soundSpeedFactor);  // Eq. (47): c_s = 10 v_max
+}
+
+}  // namespace
+
+FluidSolver::FluidSolver(const FluidParams& params, std::array<double, 2> gravity,
+                         const std::string& file)
+    : params_(params), gravity_(gravity), geometry_(describeGeometry(params)),
+      kernel_(makeKernel(params.kernel, params.h())),
+      eos_(params.referenceDensity,
+           soundSpeedOf(params, geometry_, std::hypot(gravity[0], gravity[1])), params.gamma) {
+  if (!(eos_.soundSpeed() > 0))
+    throw ConfigError(file + ": [fluid] the sound speed is zero: give reference_velocity > 0 "
+                             "or gravity and a fluid depth");
+  ps_ = buildParticles(params, eos_, std::hypot(gravity[0], gravity[1]), file);
+  initialise();
+}
+
+FluidSolver::FluidSolver(const FluidParams& params, std::array<double, 2> gravity,
+                         ParticleSet particles)
+    : params_(params), gravity_(gravity), geometry_(describeGeometry(params)),
+      kernel_(makeKernel(params.kernel, params.h())),
+      eos_(params.referenceDensity, params.soundSpeedFactor * params.referenceVelocity,
+           params.gamma),
+      ps_(std::move(particles)) {
+  if (!(params.referenceVelocity > 0))
+    throw ConfigError("[fluid] reference_velocity must be > 0 when particles are given");
+  if (params.blocks.empty()) {  // no geometry: take the bed and width from the particles
+    geometry_.bedY = *std::min_element(ps_.y.begin(), ps_.y.end()) - 0.5 * params.spacing;
+    geometry_.leftX = *std::min_element(ps_.x.begin(), ps_.x.end()) - 0.5 * params.spacing;
+  }
+  initialise();
+}
+
+void FluidSolver::initialise() {
+  const double h = params_.h();
+  viscosity_ = Viscosity_Morris1997(params_.dynamicViscosity, h);
+  const double wDp = asKernel(kernel_).value(params_.spacing);
+  const double mach2 = 1.0 / (params_.soundSpeedFactor * params_.soundSpeedFactor);
+  antiClump_ = AntiClump_Monaghan2000(params_.antiClump ? mach2 : 0.0, wDp,
+                                      params_.antiClumpExponent);  // Eq. (52): v_max²/c_s²
+  xsph_.epsilon = params_.xsphEpsilon;
+  // Domain: the initial bounding box, widened by half its size on every side; a particle
+  // outside it has escaped (NumericalError) rather than being allowed to grow the cell grid.
+  auto [x0, x1] = std::minmax_element(ps_.x.begin(), ps_.x.end());
+  auto [y0, y1] = std::minmax_element(ps_.y.begin(), ps_.y.end());
+  const double wx = std::max(*x1 - *x0, 10 * h), wy = std::max(*y1 - *y0, 10 * h);
+  domain_ = {*x0 - 0.5 * wx, *x1 + 0.5 * wx, *y0 - 0.5 * wy, *y1 + 0.5 * wy};
+  structureBaseId_ = 0;
+  for (auto id : ps_.id) structureBaseId_ = std::max(structureBaseId_, id + 1);
+  steps_ = 0;
+  findNeighbours();
+  if (params_.density == "shepard") summationDensity();
+  equationOfState();
+  forcePass();
+}
+
+// ---- the algorithm ------------------------------------------------------------------------
+
+void FluidSolver::step(double dt) {
+  if (dirty_) {  // structure particles were moved from outside: forces at the new positions
+    findNeighbours();
+    forcePass();
+    dirty_ = false;
+  }
+  kick(0.5 * dt);      // v^{n+1/2} = v^n + dt/2 a^n (leapfrog)
+  densityRatePass();   // Dρ/Dt (Eq. 41) and the XSPH correction (Eq. 53) at x^n, v^{n+1/2}
+  drift(dt);           // x += dt (v + δv_XSPH); ρ += dt Dρ/Dt (continuity density)
+  findNeighbours();    // cell list at x^{n+1}; re-sorted in cell order every sort_interval steps
+  if (params_.density == "shepard") summationDensity();  // Eq. (43)
+  equationOfState();   // P = B((ρ/ρ0)^γ − 1), Eq. (44)
+  forcePass();         // a: pressure (48), viscosity (50), anti-clump (51–52), gravity
+  kick(0.5 * dt);      // v^{n+1} = v^{n+1/2} + dt/2 a^{n+1}
+  for (std::size_t k = 0; k < structureIndex_.size(); ++k) {  // window sums of the reactions
+    structSumX_[k] += structFx_[structureIndex_[k]] * dt;
+    structSumY_[k] += structFy_[structureIndex_[k]] * dt;
+  }
+  structSumDt_ += dt;
+  time_ += dt;
+  ++steps_;
+}
+
+double FluidSolver::stableTimeStep() const {
+  if (params_.timeStep > 0) return params_.timeStep;
+  const double h = params_.h();
+  double dt = params_.cflFactor * h / (eos_.soundSpeed() + maxSpeed_);
+  if (params_.dynamicViscosity > 0)
+    dt = std::min(dt, params_.viscousFactor * params_.referenceDensity * h * h /
+                          params_.dynamicViscosity);
+  if (maxAccel_ > 0) dt = std::min(dt, params_.forceFactor * std::sqrt(h / maxAccel_));
+  return dt;
+}
+
+// ---- phases -------------------------------------------------------------------------------
+
+void FluidSolver::kick(double halfDt) {
+  const std::size_t n = ps_.size();
+  double* vx = ps_.vx.data();
+  double* vy = ps_.vy.data();
+  const double* ax = ps_.ax.data();
+  const double* ay = ps_.ay.data();
+  const std::int32_t* kind = ps_.kind.data();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kind[i] != kFluid) continue;
+    vx[i] += halfDt * ax[i];
+    vy[i] += halfDt * ay[i];
+  }
+}
+
+void FluidSolver::drift(double dt) {
+  const std::size_t n = ps_.size();
+  const bool continuity = params_.density == "continuity";
+  ParticleSet& s = ps_;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (s.kind[i] == kFluid) {
+      s.x[i] += dt * (s.vx[i] + s.xsx[i]);
+      s.y[i] += dt * (s.vy[i] + s.xsy[i]);
+      if (continuity) s.rho[i] += dt * s.drho[i];
+    } else if (s.kind[i] == kStructure) {  // moving boundary: drifts with its given velocity
+      s.x[i] += dt * s.vx[i];
+      s.y[i] += dt * s.vy[i];
+    }
+  }
+}
+
+void FluidSolver::findNeighbours() {
+  const double radius = asKernel(kernel_).support();
+  grid_.build(ps_.x, ps_.y, radius);
+  if (params_.sortInterval > 0 && steps_ % params_.sortInterval == 0) {
+    auto order = grid_.cellOrder();
+    order_.assign(order.begin(), order.end());
+    ps_.permute(order_, scratch_, scratchInt_);
+    if (!structFx_.empty()) {
+      for (auto* a : {&structFx_, &structFy_}) {
+        scratch_.resize(a->size());
+        for (std::size_t k = 0; k < a->size(); ++k) scratch_[k] = (*a)[order_[k]];
+        a->swap(scratch_);
+      }
+    }
+    grid_.build(ps_.x, ps_.y, radius);
+    updateStructureIndex();
+  }
+  list_.build(grid_, ps_, radius);
+}
+
+void FluidSolver::equationOfState() {
+  const std::size_t n = ps_.size();
+  pOverRho2_.resize(n);
+  ParticleSet& s = ps_;
+  const Eos_Tait eos = eos_;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (s.kind[i] == kFluid) s.p[i] = eos.pressure(s.rho[i]);  // boundaries keep P = 0
+    pOverRho2_[i] = s.p[i] / (s.rho[i] * s.rho[i]);
+  }
+}
+
+void FluidSolver::densityRatePass() {
+  std::visit([this](const auto& k) { densityRatePassWith(k); }, kernel_);
+}
+void FluidSolver::summationDensity() {
+  std::visit([this](const auto& k) { summationDensityWith(k); }, kernel_);
+}
+void FluidSolver::forcePass() {
+  std::visit([this](const auto& k) { forcePassWith(k); }, kernel_);
+}
+
+// Eq. (41): Dρ_i/Dt = Σ_j m_j v_ij · ∇_i W_ij over every neighbour (walls have v = 0), and
+// Eq. (53): δv_i = ε Σ_j m_j (v_j − v_i) W_ij / ρ̄_ij over fluid neighbours.
+template <class K>
+void FluidSolver::densityRatePassWith(const K& kernel) {
+  const std::size_t n = ps_.size();
+  const double *x = ps_.x.data(), *y = ps_.y.data(), *vx = ps_.vx.data(), *vy = ps_.vy.data();
+  const double *m = ps_.m.data(), *rho = ps_.rho.data();
+  const std::int32_t* kind = ps_.kind.data();
+  double *drho = ps_.drho.data(), *xsx = ps_.xsx.data(), *xsy = ps_.xsy.data();
+  const Xsph_Monaghan1989 xsph = xsph_;
+  const bool useXsph = xsph.epsilon > 0;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kind[i] != kFluid) continue;
+    const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], rhoi = rho[i];
+    double d = 0, sx = 0, sy = 0;
+    for (const std::int32_t j : list_.of(i)) {
+      const double dx = xi - x[j], dy = yi - y[j];
+      const double r = std::sqrt(dx * dx + dy * dy);
+      const double f = kernel.gradFactor(r);
+      const double dvx = vxi - vx[j], dvy = vyi - vy[j];
+      d += m[j] * f * (dvx * dx + dvy * dy);
+      if (useXsph && kind[j] == kFluid) {
+        const double wgt = xsph.weight(m[j], rhoi, rho[j], kernel.w(r));
+        sx -= wgt * dvx;
+        sy -= wgt * dvy;
+      }
+    }
+    drho[i] = d;
+    xsx[i] = sx;
+    xsy[i] = sy;
+  }
+}
+
+// Eq. (43): ρ_i = Σ_j m_j W_ij / Σ_j (m_j/ρ_j) W_ij, the particle itself included; the previous
+// densities go in the denominator, the new ones are written after the gather.
+template <class K>
+void FluidSolver::summationDensityWith(const K& kernel) {
+  const std::size_t n = ps_.size();
+  const double *x = ps_.x.data(), *y = ps_.y.data(), *m = ps_.m.data(), *rho = ps_.rho.data();
+  const std::int32_t* kind = ps_.kind.data();
+  double* out = ps_.drho.data();  // scratch: Dρ/Dt is not used with summation density
+  const double w0 = kernel.w(0.0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kind[i] != kFluid) continue;
+    double num = m[i] * w0, den = m[i] / rho[i] * w0;
+    for (const std::int32_t j : list_.of(i)) {
+      const double dx = x[i] - x[j], dy = y[i] - y[j];
+      const double w = kernel.w(std::sqrt(dx * dx + dy * dy));
+      num += m[j] * w;
+      den += m[j] / rho[j] * w;
+    }
+    out[i] = num / den;
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (kind[i] == kFluid) ps_.rho[i] = out[i];
+}
+
+// The pair law, per unit m_i m_j: g_ij = −(P_i/ρ_i² + P_j/ρ_j² + R_ij) ∇_i W_ij   (Eqs. 48, 51–52)
+//                                        + (Morris viscosity coefficient) v_ij     (Eq. 50).
+// Every factor is symmetric in (i, j) and r_ij, v_ij change sign exactly, so g_ji = −g_ij
+// bitwise. Fluid particles gather a_i = Σ_j m_j g_ij + g; structure particles gather the
+// reaction f_i = Σ_{j fluid} m_i m_j g_ij, the exact opposite of what they exerted.
+template <class K>
+void FluidSolver::forcePassWith(const K& kernel) {
+  const std::size_t n = ps_.size();
+  const double *x = ps_.x.data(), *y = ps_.y.data(), *vx = ps_.vx.data(), *vy = ps_.vy.data();
+  const double *m = ps_.m.data(), *rho = ps_.rho.data(), *pr2 = pOverRho2_.data();
+  const std::int32_t* kind = ps_.kind.data();
+  double *ax = ps_.ax.data(), *ay = ps_.ay.data();
+  const Viscosity_Morris1997 visc = viscosity_;
+  const AntiClump_Monaghan2000 clump = antiClump_;
+  const bool useClump = clump.epsilon > 0;
+  const double gx = gravity_[0], gy = gravity_[1];
+  if (!structureIndex_.empty()) {
+    structFx_.resize(n);
+    structFy_.resize(n);
+  }
+  double* sfx = structFx_.data();
+  double* sfy = structFy_.data();
+  double maxA2 = 0, maxV2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : maxA2, maxV2)
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int32_t ki = kind[i];
+    if (ki != kFluid && ki != kStructure) continue;
+    const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], rhoi = rho[i], pi = pr2[i];
+    const bool structure = ki == kStructure;
+    double sx = 0, sy = 0;
+    for (const std::int32_t j : list_.of(i)) {
+      if (structure && kind[j] != kFluid) continue;
+      const double dx = xi - x[j], dy = yi - y[j];
+      const double r2 = dx * dx + dy * dy;
+      const double r = std::sqrt(r2);
+      const double f = kernel.gradFactor(r);
+      const double pij = pi + pr2[j];
+      const double rij = useClump ? clump.term(pij, kernel.w(r)) : 0.0;
+      const double s1 = -(pij + rij) * f;
+      const double s2 = visc.coefficient(rhoi, rho[j], f, r2);
+      const double gxij = s1 * dx + s2 * (vxi - vx[j]);
+      const double gyij = s1 * dy + s2 * (vyi - vy[j]);
+      sx += m[j] * gxij;
+      sy += m[j] * gyij;
+    }
+    if (structure) {
+      sfx[i] = m[i] * sx;
+      sfy[i] = m[i] * sy;
+      continue;
+    }
+    ax[i] = sx + gx;
+    ay[i] = sy + gy;
+    maxA2 = std::max(maxA2, ax[i] * ax[i] + ay[i] * ay[i]);
+    maxV2 = std::max(maxV2, vxi * vxi + vyi * vyi);
+  }
+  maxAccel_ = std::sqrt(maxA2);
+  maxSpeed_ = std::sqrt(maxV2);
+}
+
+// ---- coupling -----------------------------------------------------------------------------
+
+void FluidSolver::setStructureParticles(std::span<const std::int64_t> ids,
+                                        std::span<const double> x, std::span<const double> y,
+                                        std::span<const double> vx, std::span<const double> vy,
+                                        std::span<const double> r) {
+  const std::size_t n = ids.size();
+  if (x.size() != n || y.size() != n || vx.size() != n || vy.size() != n || r.size() != n)
+    throw UserError("structure particles: ids, x, y, vx, vy and r must have the same length (" +
+                    std::to_string(n) + " ids)");
+  if (structureExtIds_.empty() && n > 0) {
+    structureExtIds_.assign(ids.begin(), ids.end());
+    const double mb = params_.boundaryMassFactor * params_.referenceDensity * params_.spacing *
+                      params_.spacing;
+    for (std::size_t k = 0; k < n; ++k)
+      ps_.add(Kind::Structure, x[k], y[k], params_.referenceDensity, 0.0, mb,
+              structureBaseId_ + static_cast<std::int64_t>(k));
+    structSumX_.assign(n, 0.0);
+    structSumY_.assign(n, 0.0);
+    structFx_.assign(ps_.size(), 0.0);
+    structFy_.assign(ps_.size(), 0.0);
+    pOverRho2_.resize(ps_.size(), 0.0);
+    updateStructureIndex();
+  } else if (!std::equal(ids.begin(), ids.end(), structureExtIds_.begin(),
+                         structureExtIds_.end())) {
+    throw UserError("structure particles: the ids differ from those of the first call (" +
+                    std::to_string(structureExtIds_.size()) + " ids); give the same ids in the "
+                    "same order every window");
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = structureIndex_[k];
+    ps_.x[i] = x[k], ps_.y[i] = y[k], ps_.vx[i] = vx[k], ps_.vy[i] = vy[k];
+    ps_.radius[i] = r[k];
+  }
+  dirty_ = true;
+}
+
+void FluidSolver::structureForces(std::vector<double>& fx, std::vector<double>& fy) {
+  const std::size_t n = structureExtIds_.size();
+  fx.assign(n, 0.0);
+  fy.assign(n, 0.0);
+  if (structSumDt_ > 0)
+    for (std::size_t k = 0; k < n; ++k) {
+      fx[k] = structSumX_[k] / structSumDt_;
+      fy[k] = structSumY_[k] / structSumDt_;
+    }
+  std::fill(structSumX_.begin(), structSumX_.end(), 0.0);
+  std::fill(structSumY_.begin(), structSumY_.end(), 0.0);
+  structSumDt_ = 0;
+}
+
+void FluidSolver::updateStructureIndex() {
+  if (structureExtIds_.empty()) return;
+  structureIndex_.assign(structureExtIds_.size(), 0);
+  for (std::size_t i = 0; i < ps_.size(); ++i)
+    if (ps_.kind[i] == kStructure)
+      structureIndex_[static_cast<std::size_t>(ps_.id[i] - structureBaseId_)] = i;
+}
+
+// ---- diagnostics --------------------------------------------------------------------------
+
+double FluidSolver::maxDensityFluctuation() const {
+  const double rho0 = params_.referenceDensity;
+  double worst = 0;
+  for (std::size_t i = 0; i < ps_.size(); ++i)
+    if (ps_.kind[i] == kFluid) worst = std::max(worst, std::fabs(ps_.rho[i] - rho0) / rho0);
+  return worst;
+}
+
+double FluidSolver::maxSpeed() const {
+  double v2 = 0;
+  for (std::size_t i = 0; i < ps_.size(); ++i)
+    if (ps_.kind[i] == kFluid) v2 = std::max(v2, ps_.vx[i] * ps_.vx[i] + ps_.vy[i] * ps_.vy[i]);
+  return std::sqrt(v2);
+}
+
+double FluidSolver::frontPosition() const {
+  const double band = geometry_.bedY + params_.frontBand * params_.spacing;
+  double front = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < ps_.size(); ++i) {
+    if (ps_.kind[i] != kFluid || ps_.y[i] > band || ps_.x[i] <= front) continue;
+    int fluidNeighbours = 0;
+    for (const std::int32_t j : list_.of(i)) fluidNeighbours += ps_.kind[j] == kFluid ? 1 : 0;
+    if (fluidNeighbours >= params_.frontMinNeighbours) front = ps_.x[i];
+  }
+  return front + 0.5 * params_.spacing;
+}
+
+std::array<double, 2> FluidSolver::totalMomentum() const {
+  std::array<double, 2> p{0, 0};
+  for (std::size_t i = 0; i < ps_.size(); ++i)
+    if (ps_.kind[i] == kFluid) {
+      p[0] += ps_.m[i] * ps_.vx[i];
+      p[1] += ps_.m[i] * ps_.vy[i];
+    }
+  return p;
+}
+
+void FluidSolver::checkState() const {
+  for (std::size_t i = 0; i < ps_.size(); ++i) {
+    if (ps_.kind[i] != kFluid) continue;
+    const double x = ps_.x[i], y = ps_.y[i];
+    const bool finite = std::isfinite(x) && std::isfinite(y) && std::isfinite(ps_.vx[i]) &&
+                        std::isfinite(ps_.vy[i]) && std::isfinite(ps_.rho[i]);
+    const bool inside = x >= domain_[0] && x <= domain_[1] && y >= domain_[2] && y <= domain_[3];
+    if (!finite || !inside)
+      throw NumericalError("fluid particle " + std::to_string(ps_.id[i]) + " at step " +
+                           std::to_string(steps_) + " (t = " + std::to_string(time_) + " s): " +
+                           (finite ? "left the domain" : "non-finite state") + " at x = " +
+                           std::to_string(x) + ", y = " + std::to_string(y) + ", v = (" +
+                           std::to_string(ps_.vx[i]) + ", " + std::to_string(ps_.vy[i]) +
+                           "), rho = " + std::to_string(ps_.rho[i]) +
+                           "; try a smaller time step (cfl_factor) or check the walls");
+  }
+}
+
+}  // namespace sphdem::fluid

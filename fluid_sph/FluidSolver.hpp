@@ -1,0 +1,135 @@
+#pragma once
+// Weakly compressible SPH (paper §3): the fluid solver, standalone or as the fluid side of the
+// coupled stack.
+//
+// Time integration: kick–drift–kick leapfrog (velocity Verlet), one force evaluation per step,
+// the density treated like a position (integrated with the half-step velocity), which keeps the
+// acoustic pressure–density oscillation symplectic:
+//   v^{n+1/2} = v^n + dt/2 a^n
+//   Dρ/Dt, XSPH at (x^n, v^{n+1/2});  x^{n+1} = x^n + dt (v^{n+1/2} + δv_XSPH);  ρ^{n+1} = ρ^n + dt Dρ/Dt
+//   neighbours, P = EOS(ρ^{n+1}), a^{n+1} at (x^{n+1}, ρ^{n+1}, v^{n+1/2})
+//   v^{n+1} = v^{n+1/2} + dt/2 a^{n+1}
+// (viscosity and anti-clump use v^{n+1/2} for v^{n+1}, first order in the small viscous term).
+//
+// Every per-particle sum is a gather over that particle's neighbour list (no scatter, no
+// atomics), in a fixed order, so results are identical run to run for a given thread count.
+//
+// Coupling (paper §4.1): structure particles are moving boundary particles with ρ = ρ0 and
+// P = 0 fixed; their positions and velocities are set from outside at the start of each
+// coupling window (setStructureParticles) and drift with that velocity inside it. The solver
+// sums, for each structure particle, the reaction of every pair force it applied to fluid
+// particles (bitwise equal and opposite), averaged over the steps since the last
+// structureForces() call (weights dt).
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "common/neighbours/CellGrid.hpp"
+#include "fluid_sph/AntiClump_Monaghan2000.hpp"
+#include "fluid_sph/Eos_Tait.hpp"
+#include "fluid_sph/FluidParams.hpp"
+#include "fluid_sph/Geometry.hpp"
+#include "fluid_sph/KernelRegistry.hpp"
+#include "fluid_sph/NeighbourList.hpp"
+#include "fluid_sph/ParticleSet.hpp"
+#include "fluid_sph/Viscosity_Morris1997.hpp"
+#include "fluid_sph/Xsph_Monaghan1989.hpp"
+
+namespace sphdem::fluid {
+
+class FluidSolver {
+ public:
+  /// Builds the particles from the case geometry (Geometry.hpp). `file` names the case file in
+  /// messages. gravity [m/s^2]; the hydrostatic start assumes it points along −y.
+  FluidSolver(const FluidParams& params, std::array<double, 2> gravity,
+              const std::string& file = "case");
+  /// Takes the particles as given (tests): masses, densities, pressures as set. The sound speed
+  /// is params.soundSpeedFactor · params.referenceVelocity (which must then be > 0).
+  FluidSolver(const FluidParams& params, std::array<double, 2> gravity, ParticleSet particles);
+
+  /// Advances by dt (see the scheme above).
+  void step(double dt);
+  /// The fixed time step if one is given, else
+  ///   min(C_cfl h/(c_s + v_max), C_visc ρ0 h²/μ, C_f √(h/|a|max)).
+  double stableTimeStep() const;
+
+  // ---- coupling: structure particles ------------------------------------------------------
+  /// Sets the structure particles' positions, velocities and radii. The first call creates
+  /// them (ids are the caller's); later calls must give the same ids in the same order
+  /// (UserError otherwise).
+  void setStructureParticles(std::span<const std::int64_t> ids, std::span<const double> x,
+                             std::span<const double> y, std::span<const double> vx,
+                             std::span<const double> vy, std::span<const double> r);
+  /// The force [N] the fluid exerted on each structure particle, averaged over the steps since
+  /// the last call, in the order of the ids given to setStructureParticles. Resets the average.
+  void structureForces(std::vector<double>& fx, std::vector<double>& fy);
+  const std::vector<std::int64_t>& structureIds() const { return structureExtIds_; }
+
+  // ---- state and diagnostics -------------------------------------------------------------
+  const ParticleSet& particles() const { return ps_; }
+  double time() const { return time_; }
+  long long stepCount() const { return steps_; }
+  const Kernel& kernel() const { return asKernel(kernel_); }
+  const Eos_Tait& eos() const { return eos_; }
+  const FluidParams& params() const { return params_; }
+  const GeometryInfo& geometry() const { return geometry_; }
+  /// max over fluid particles of |ρ − ρ0| / ρ0.
+  double maxDensityFluctuation() const;
+  double maxSpeed() const;
+  /// Surge front: Δp/2 beyond the largest x of fluid particles within front_band Δp of the bed
+  /// that have at least front_min_neighbours fluid neighbours.
+  double frontPosition() const;
+  /// Mean neighbours per fluid/structure particle at the last search.
+  double meanNeighbours() const { return list_.meanCount(); }
+  /// Σ m v over fluid particles [kg m/s].
+  std::array<double, 2> totalMomentum() const;
+  /// Throws NumericalError if a fluid value is not finite or a particle left the domain.
+  void checkState() const;
+
+ private:
+  void initialise();
+  void kick(double halfDt);
+  void drift(double dt);
+  void findNeighbours();
+  void summationDensity();
+  void equationOfState();
+  void densityRatePass();
+  void forcePass();
+  template <class K> void densityRatePassWith(const K& kernel);
+  template <class K> void summationDensityWith(const K& kernel);
+  template <class K> void forcePassWith(const K& kernel);
+  void updateStructureIndex();
+
+  FluidParams params_;
+  std::array<double, 2> gravity_;
+  GeometryInfo geometry_;
+  AnyKernel kernel_;
+  Eos_Tait eos_;
+  Viscosity_Morris1997 viscosity_;
+  AntiClump_Monaghan2000 antiClump_;
+  Xsph_Monaghan1989 xsph_;
+  ParticleSet ps_;
+  neighbours::CellGrid grid_;
+  NeighbourList list_;
+  std::vector<double> pOverRho2_, scratch_;
+  std::vector<std::int64_t> scratchInt_;
+  std::vector<std::int32_t> order_;
+  double time_ = 0;
+  long long steps_ = 0;
+  double maxAccel_ = 0;
+  double maxSpeed_ = 0;
+  std::array<double, 4> domain_{};  // xmin, xmax, ymin, ymax
+  bool dirty_ = false;
+  // Structure particles: internal ids are structureBaseId_ + k; index_[k] is their position in
+  // the arrays (refreshed after each sort); forces are summed with weight dt.
+  std::vector<std::int64_t> structureExtIds_;
+  std::int64_t structureBaseId_ = 0;
+  std::vector<std::size_t> structureIndex_;
+  std::vector<double> structFx_, structFy_;      // current reaction, by array index
+  std::vector<double> structSumX_, structSumY_;  // Σ f dt, by structure k
+  double structSumDt_ = 0;
+};
+
+}  // namespace sphdem::fluid

@@ -1,0 +1,46 @@
+// fluid_sph: weakly compressible SPH fluid, standalone (dam break, still tank).
+//   fluid_sph CASE.toml [--out DIR] [--threads N] [--log-level info] [--end-time T]
+//   fluid_sph --config-reference
+#include <omp.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "common/Error.hpp"
+#include "common/Log.hpp"
+#include "fluid_sph/FluidRun.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"fluid_sph: weakly compressible SPH (Wu, Yang & Wright, section 3)"};
+  std::string casePath, logLevel = "info";
+  sphdem::fluid::RunOptions options;
+  int threads = 0;
+  bool reference = false;
+  app.add_option("case", casePath, "Case file (TOML)");
+  app.add_option("--out", options.outDir, "Run directory (overrides [output] directory)");
+  app.add_option("--threads", threads, "OpenMP threads (default: all)")->check(CLI::NonNegativeNumber);
+  app.add_option("--log-level", logLevel, "trace, debug, info, warn or error");
+  app.add_option("--end-time", options.endTime, "Simulated end time [s] (overrides [case])");
+  app.add_flag("--config-reference", reference, "Print the case-file reference and exit");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (reference) {
+      std::cout << sphdem::fluid::configReference();
+      return 0;
+    }
+    if (casePath.empty()) throw sphdem::UserError("no case file given (fluid_sph CASE.toml)");
+    sphdem::setupLogging("fluid_sph", logLevel);
+    if (threads > 0) omp_set_num_threads(threads);
+    spdlog::info("{} OpenMP thread(s)", omp_get_max_threads());
+    auto r = sphdem::fluid::runCase(casePath, options);
+    spdlog::info("run directory {}, wall time {:.2f} s", r.runDir, r.wallSeconds);
+    return 0;
+  } catch (const sphdem::UserError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,113 @@
+// Every [fluid] error path by its message: the file, the table or key, the value, what is
+// allowed.
+#include <gtest/gtest.h>
+
+#include "common/Error.hpp"
+#include "common/config/CaseFile.hpp"
+#include "fluid_sph/FluidSolver.hpp"
+
+using namespace sphdem;
+using namespace sphdem::fluid;
+
+namespace {
+
+const std::string kTank = R"(
+[[fluid.blocks]]
+min = [0.0, 0.0]
+max = [0.1, 0.1]
+[[fluid.segments]]
+a = [-0.01, 0.0]
+b = [0.11, 0.0]
+)";
+
+// Parses, validates and builds the geometry, as fluid_sph does; returns the error message.
+std::string errorOf(const std::string& fluidToml) {
+  try {
+    FluidParams p;
+    config::Schema s;
+    declare(s, p);
+    config::CaseFile::fromString(fluidToml, "tank.toml").parse("fluid", s);
+    validate(p, "tank.toml");
+    FluidSolver solver(p, {0.0, -9.81}, "tank.toml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+void expectHas(const std::string& message, std::initializer_list<const char*> parts) {
+  for (const char* part : parts) EXPECT_NE(message.find(part), std::string::npos) << message;
+}
+
+}  // namespace
+
+TEST(FluidConfig, ValidCaseBuilds) {
+  EXPECT_EQ(errorOf("[fluid]\nparticle_spacing = 0.01\n" + kTank), "no error");
+}
+
+TEST(FluidConfig, UnknownKernelListsValidOnes) {
+  expectHas(errorOf("[fluid]\nparticle_spacing = 0.01\nkernel = \"gauss\"\n" + kTank),
+            {"tank.toml", "kernel", "gauss", "\"wendland\"", "\"cubic_spline\""});
+}
+
+TEST(FluidConfig, UnknownDensityMethod) {
+  expectHas(errorOf("[fluid]\nparticle_spacing = 0.01\ndensity = \"summation\"\n" + kTank),
+            {"density", "summation", "\"continuity\"", "\"shepard\""});
+}
+
+TEST(FluidConfig, MissingSpacing) {
+  expectHas(errorOf("[fluid]\n" + kTank), {"tank.toml", "particle_spacing"});
+}
+
+TEST(FluidConfig, NegativeSpacing) {
+  expectHas(errorOf("[fluid]\nparticle_spacing = -0.01\n" + kTank),
+            {"particle_spacing", "-0.01"});
+}
+
+TEST(FluidConfig, SmoothingRatioOutOfRange) {
+  expectHas(errorOf("[fluid]\nparticle_spacing = 0.01\nsmoothing_ratio = 5.0\n" + kTank),
+            {"smoothing_ratio", "5"});
+}
+
+TEST(FluidConfig, MisspeltKeySuggests) {
+  expectHas(errorOf("[fluid]\nparticle_spacing = 0.01\nxsph_epsilom = 0.5\n" + kTank),
+            {"xsph_epsilom", "xsph_epsilon"});
+}
+
+TEST(FluidConfig, NoFluidBlock) {
+  expectHas(errorOf("[fluid]\nparticle_spacing = 0.01\n"), {"tank.toml", "[fluid]", "blocks"});
+}
+
+TEST(FluidConfig, InvertedBlock) {
+  expectHas(errorOf("[fluid]\nparticle_spacing = 0.01\n[[fluid.blocks]]\nmin = [0.1, 0.0]\n"
+                    "max = [0.0, 0.1]\n"),
+            {"[fluid.blocks #1]", "max", "min = 0.1"});
+}
+
+TEST(FluidConfig, OverlappingBlocks) {
+  expectHas(errorOf("[fluid]\nparticle_spacing = 0.01\n" + kTank +
+                    "[[fluid.blocks]]\nmin = [0.05, 0.05]\nmax = [0.2, 0.2]\n"),
+            {"[fluid.blocks #2]", "overlaps fluid block #1"});
+}
+
+TEST(FluidConfig, WallInsideFluid) {
+  expectHas(errorOf("[fluid]\nparticle_spacing = 0.01\n" + kTank +
+                    "[[fluid.walls]]\nmin = [0.04, 0.04]\nmax = [0.06, 0.06]\n"),
+            {"tank.toml", "[fluid.walls #1]", "overlaps", "[fluid.blocks #1]"});
+}
+
+TEST(FluidConfig, GateIsNotCreated) {
+  FluidParams p;
+  config::Schema s;
+  declare(s, p);
+  config::CaseFile::fromString("[fluid]\nparticle_spacing = 0.01\n" + kTank +
+                                   "[[fluid.segments]]\na = [0.1, 0.0]\nb = [0.1, 0.1]\n"
+                                   "gate = true\n",
+                               "tank.toml")
+      .parse("fluid", s);
+  FluidSolver solver(p, {0.0, -9.81}, "tank.toml");
+  EXPECT_EQ(solver.geometry().gatesRemoved, 1);
+  // 100 fluid particles; the bottom segment only: 2 layers × 24 at dp/2.
+  EXPECT_EQ(solver.particles().count(Kind::Fluid), 100u);
+  EXPECT_EQ(solver.particles().count(Kind::Boundary), 48u);
+}
