@@ -1,0 +1,90 @@
+"""One ZeroMQ DEALER socket carrying Envelope messages, one message per frame, with a deadline
+on every receive (the Python twin of coupler/participant/Channel.cpp)."""
+from __future__ import annotations
+
+import threading
+import time
+
+import zmq
+
+from ._proto import pb
+from .errors import CouplingError, PeerError
+
+PROTOCOL_VERSION = 1
+
+BODY_NAMES = {"hello": "Hello", "welcome": "Welcome", "state": "InterfaceState",
+              "forces": "InterfaceForces", "stop": "Stop", "error": "Error",
+              "heartbeat": "Heartbeat", "goodbye": "Goodbye", None: "an empty Envelope"}
+
+
+def body_name(envelope) -> str:
+    return BODY_NAMES.get(envelope.WhichOneof("body"), "an unknown body")
+
+
+class Channel:
+    """Connects a DEALER to `endpoint` with routing id `identity` ("fluid" or "solid")."""
+
+    def __init__(self, endpoint: str, identity: str):
+        self.endpoint = endpoint
+        self._context = zmq.Context()
+        self._socket = self._context.socket(zmq.DEALER)
+        # Let a final Goodbye/Error leave on close, but never wait more than a second for it.
+        self._socket.setsockopt(zmq.LINGER, 1000)
+        self._socket.setsockopt(zmq.ROUTING_ID, identity.encode())
+        try:
+            self._socket.connect(endpoint)
+        except zmq.ZMQError as e:
+            self.close()
+            raise CouplingError(f"cannot connect to endpoint '{endpoint}': {e}") from None
+        self._sequence = 0
+        self.bytes_sent = 0
+        # ZeroMQ sockets are not thread-safe: the heartbeat thread and the solver's thread take
+        # turns under this lock (which is also the memory barrier ZeroMQ asks for).
+        self._lock = threading.Lock()
+
+    def send(self, envelope) -> None:
+        """Stamps protocol version and sequence number and sends."""
+        with self._lock:
+            if self._socket is None:
+                raise PeerError(f"cannot send {body_name(envelope)}: the channel is closed")
+            self._sequence += 1
+            envelope.protocol_version = PROTOCOL_VERSION
+            envelope.sequence = self._sequence
+            data = envelope.SerializeToString()
+            try:
+                self._socket.send(data, zmq.NOBLOCK)
+            except zmq.ZMQError as e:
+                raise PeerError(f"cannot send {body_name(envelope)}: {e}") from None
+            self.bytes_sent += len(data)
+
+    def receive(self, timeout_s: float):
+        """One Envelope, or None when nothing came within `timeout_s`. A frame that is not a
+        valid Envelope, or a multi-frame message, raises CouplingError."""
+        end = time.monotonic() + max(timeout_s, 0.0)
+        while True:
+            # Poll in short slices so that the heartbeat thread can send in between.
+            left = end - time.monotonic()
+            with self._lock:
+                if self._socket.poll(max(0, min(50, int(round(left * 1000.0)))), zmq.POLLIN):
+                    frames = self._socket.recv_multipart()
+                    break
+            if left <= 0:
+                return None
+        if len(frames) != 1:
+            raise CouplingError("malformed message from the coupler: more than one frame")
+        envelope = pb.Envelope()
+        try:
+            envelope.ParseFromString(frames[0])
+        except Exception:  # protobuf raises DecodeError (a Message.Error) here
+            raise CouplingError(f"malformed message from the coupler: {len(frames[0])} bytes that "
+                                "are not a valid Envelope") from None
+        return envelope
+
+    def close(self) -> None:
+        with self._lock:
+            if self._socket is not None:
+                self._socket.close()
+                self._socket = None
+        if self._context is not None:
+            self._context.term()
+            self._context = None

@@ -1,0 +1,404 @@
+"""The adapter API a Python solver uses to take part in a coupled run: the same lifecycle, the
+same checks and the same messages as the C++ library (coupler/participant/Participant.hpp).
+
+It hides ZeroMQ and protobuf, validates every message it receives, and never blocks forever:
+every receive has a deadline, after which the silent peer is named in a PeerError.
+
+Serial-explicit window n (t_n -> t_n+1):
+  solid:  write_state(state at t_n); forces = read_forces(); step to t_n+1 (advance(dt) ...)
+  fluid:  state = read_state(); step to t_n+1 (advance(dt) ...); write_forces(window average)
+
+Solid loop:                                       Fluid loop:
+  p.initialize()                                    p.initialize()
+  while p.is_coupling_ongoing():                    while p.is_coupling_ongoing():
+      if p.is_window_start():                           if p.is_window_start():
+          p.write_state(ids, x, y, vx, vy, r)               s = p.read_state()
+          f = p.read_forces()                           dt = min(p.max_time_step_size(), dt_f)
+      dt = min(p.max_time_step_size(), dt_s)            step(dt); p.advance(dt)
+      step(dt); p.advance(dt)                           if p.is_window_complete():
+  p.finalize()                                              p.write_forces(s.ids, fx, fy, rx, ry)
+                                                    p.finalize()
+"""
+from __future__ import annotations
+
+import enum
+import threading
+import time as _time
+
+from . import interface
+from ._proto import pb
+from .channel import PROTOCOL_VERSION, Channel, body_name
+from .errors import CouplingError, PeerError
+from .interface import InterfaceForces, InterfaceState
+
+# A step that leaves less than this fraction of the window counts as reaching its end.
+_WINDOW_TOLERANCE = 1e-9
+
+
+class Phase(enum.Enum):
+    CREATED = "before initialize()"
+    WINDOW_START = "at a window start"
+    AWAIT_FORCES = "after write_state()"
+    STEPPING = "inside a window"
+    WINDOW_COMPLETE = "at a window end"
+    DONE = "after the last window"
+
+
+class Timing:
+    """Compute time (between receives: the solver's work) and wait time (blocked on the coupler)."""
+
+    def __init__(self, compute_s: float = 0.0, wait_s: float = 0.0):
+        self.compute_s = compute_s
+        self.wait_s = wait_s
+
+    def __repr__(self) -> str:
+        return f"Timing(compute_s={self.compute_s:.6g}, wait_s={self.wait_s:.6g})"
+
+
+class Participant:
+    """One side of a coupled run.
+
+    name      free name for logs and the record, e.g. "lammps_solid"
+    role      "fluid" or "solid" (also the ZeroMQ routing id)
+    endpoint  e.g. "ipc:///abs/run/coupler.ipc" or "tcp://host:5555" (case.resolve_endpoint)
+    case_hash 16 hex digits, must equal the coupler's (case.case_hash(path))
+    timeout_s until the Welcome: a coupler silent this long (no message, no heartbeat) is dead;
+              after it, the coupler's Welcome.timeout_s applies to every receive
+    connect_timeout_s  deadline for the Welcome (the coupler may wait for the other side to start)
+    program   program and version, for the coupler's log
+
+    From the Welcome on, a background thread sends a Heartbeat every
+    Welcome.heartbeat_interval_s (proto/README.md §4), so a long solver step (a LAMMPS run, a
+    slow Python loop) is not taken for a dead peer; it stops before Goodbye or Error.
+    """
+
+    def __init__(self, name: str, role: str, endpoint: str, case_hash: str,
+                 timeout_s: float = 5.0, connect_timeout_s: float = 60.0,
+                 program: str = "sphdem_coupling (python)"):
+        if role not in ("fluid", "solid"):
+            raise CouplingError(f"Participant '{name}': role must be 'fluid' or 'solid', got {role!r}")
+        for key, value in (("timeout_s", timeout_s), ("connect_timeout_s", connect_timeout_s)):
+            if not (value > 0):
+                raise CouplingError(f"Participant '{name}': {key} must be > 0, got {value}")
+        self.name = name
+        self.role = role
+        self.endpoint = endpoint
+        self.case_hash = case_hash
+        self.timeout_s = float(timeout_s)
+        self.connect_timeout_s = float(connect_timeout_s)
+        self.heartbeat_interval_s = 0.0
+        self.program = program
+        self._heartbeat_stop = threading.Event()
+        self._heartbeat_thread: threading.Thread | None = None
+        self._channel: Channel | None = None
+        self._phase = Phase.CREATED
+        self.window_size = 0.0
+        self.start_time = 0.0
+        self.end_time = 0.0
+        self.windows = 0
+        self._window = 0
+        self._elapsed = 0.0
+        self._state_ids = None
+        self._since = Timing()
+        self._total = Timing()
+        self._mark = _time.monotonic()
+
+    # --- lifecycle ------------------------------------------------------------------------
+    def initialize(self) -> None:
+        """Connects, sends Hello and waits for Welcome (the window schedule). Raises
+        CouplingError if the coupler refuses (version, role, case) and PeerError if it is silent."""
+        self._expect(Phase.CREATED, "initialize()")
+        self._channel = Channel(self.endpoint, self.role)
+        self._mark = _time.monotonic()
+        e = pb.Envelope()
+        e.hello.participant = self.name
+        e.hello.role = pb.ROLE_FLUID if self.role == "fluid" else pb.ROLE_SOLID
+        e.hello.case_hash = self.case_hash
+        e.hello.program = self.program
+        self._channel.send(e)
+        w = self._receive("welcome", "Welcome", _time.monotonic() + self.connect_timeout_s).welcome
+        if not (w.window_size > 0) or not (w.end_time > w.start_time) or w.windows == 0:
+            raise CouplingError(f"Participant '{self.name}': invalid Welcome (window_size, "
+                                "start_time, end_time, windows)")
+        self.window_size = w.window_size
+        self.start_time = w.start_time
+        self.end_time = w.end_time
+        self.windows = w.windows
+        if w.timeout_s > 0:
+            self.timeout_s = w.timeout_s
+        # A coupler that announces no interval still gets heartbeats, well inside its deadline.
+        self.heartbeat_interval_s = getattr(w, "heartbeat_interval_s", 0.0) or self.timeout_s / 4
+        self._start_heartbeats()
+        self._window = 0
+        self._elapsed = 0.0
+        self._phase = Phase.WINDOW_START
+        self._note_exchange()
+
+    def is_coupling_ongoing(self) -> bool:
+        return self._phase not in (Phase.DONE, Phase.CREATED)
+
+    def max_time_step_size(self) -> float:
+        """Time left in the current window: the largest step the solver may take."""
+        return max(self.window_size - self._elapsed, 0.0)
+
+    def time(self) -> float:
+        return self.start_time + self._window * self.window_size + self._elapsed
+
+    def window(self) -> int:
+        """0-based index of the current window."""
+        return self._window
+
+    def is_window_start(self) -> bool:
+        """At the start of a window, before its exchange."""
+        return self._phase is Phase.WINDOW_START
+
+    def is_window_complete(self) -> bool:
+        """The window's time has been reached (fluid: write the forces now)."""
+        return self._phase is Phase.WINDOW_COMPLETE
+
+    @property
+    def timing(self) -> Timing:
+        return Timing(self._total.compute_s, self._total.wait_s)
+
+    # --- the solid's calls -----------------------------------------------------------------
+    def write_state(self, ids, x, y, vx, vy, radius) -> None:
+        """Solid: sends the interface state at the start of the window (parallel arrays)."""
+        self._require_role("solid", "write_state()")
+        self._expect(Phase.WINDOW_START, "write_state()")
+        source = f"local solid ({self.name})"
+        s = interface.make_state(ids, x, y, vx, vy, radius, source)
+        interface.validate_state(s, source)
+        e = pb.Envelope()
+        m = e.state
+        m.window = self._window
+        m.time = self.time()
+        m.ids.extend(s.ids.tolist())
+        m.x.extend(s.x.tolist())
+        m.y.extend(s.y.tolist())
+        m.vx.extend(s.vx.tolist())
+        m.vy.extend(s.vy.tolist())
+        m.radius.extend(s.radius.tolist())
+        self._stamp(m)
+        self._channel.send(e)
+        self._state_ids = s.ids
+        self._phase = Phase.AWAIT_FORCES
+
+    def read_forces(self) -> InterfaceForces:
+        """Solid: the fluid's window-averaged forces, in the ids and order of the state written."""
+        self._require_role("solid", "read_forces()")
+        self._expect(Phase.AWAIT_FORCES, "read_forces()")
+        self._note_exchange()
+        m = self._receive("forces", "InterfaceForces").forces
+        f = InterfaceForces(ids=interface.as_ids(m.ids, "ids", "InterfaceForces", "coupler"),
+                            fx=interface.as_reals(m.fx, "fx", "InterfaceForces", "coupler"),
+                            fy=interface.as_reals(m.fy, "fy", "InterfaceForces", "coupler"),
+                            reaction_x=m.reaction_x, reaction_y=m.reaction_y, window=m.window,
+                            time=m.time, final_window=m.final_window)
+        if f.window != self._window:
+            raise CouplingError(f"InterfaceForces from the coupler: window {f.window}, expected "
+                                f"{self._window}")
+        interface.validate_forces(f, self._state_ids, "coupler")
+        self._phase = Phase.STEPPING
+        return f
+
+    # --- the fluid's calls -----------------------------------------------------------------
+    def read_state(self) -> InterfaceState:
+        """Fluid: the solid's interface state for this window."""
+        self._require_role("fluid", "read_state()")
+        self._expect(Phase.WINDOW_START, "read_state()")
+        m = self._receive("state", "InterfaceState").state
+        r = lambda v, f: interface.as_reals(v, f, "InterfaceState", "coupler")  # noqa: E731
+        s = InterfaceState(ids=interface.as_ids(m.ids, "ids", "InterfaceState", "coupler"),
+                           x=r(m.x, "x"), y=r(m.y, "y"), vx=r(m.vx, "vx"), vy=r(m.vy, "vy"),
+                           radius=r(m.radius, "radius"), window=m.window, time=m.time,
+                           final_window=m.final_window)
+        if s.window != self._window:
+            raise CouplingError(f"InterfaceState from the coupler: window {s.window}, expected "
+                                f"{self._window}")
+        interface.validate_state(s, "coupler")
+        self._state_ids = s.ids
+        self._phase = Phase.STEPPING
+        return s
+
+    def write_forces(self, ids, fx, fy, reaction_x: float = 0.0, reaction_y: float = 0.0) -> None:
+        """Fluid: sends the window-averaged forces in the ids and order of read_state();
+        reaction_x/y is the sum of the forces the solid particles applied on the fluid."""
+        self._require_role("fluid", "write_forces()")
+        self._expect(Phase.WINDOW_COMPLETE, "write_forces()")
+        source = f"local fluid ({self.name})"
+        f = interface.make_forces(ids, fx, fy, reaction_x, reaction_y, source)
+        f.window = self._window
+        f.time = self.start_time + self._window * self.window_size
+        interface.validate_forces(f, self._state_ids, source)
+        e = pb.Envelope()
+        m = e.forces
+        m.window = f.window
+        m.time = f.time
+        m.ids.extend(f.ids.tolist())
+        m.fx.extend(f.fx.tolist())
+        m.fy.extend(f.fy.tolist())
+        m.reaction_x = f.reaction_x
+        m.reaction_y = f.reaction_y
+        self._stamp(m)
+        self._channel.send(e)
+        self._note_exchange()
+        self._window_done()
+
+    # --- both ------------------------------------------------------------------------------
+    def advance(self, dt: float) -> None:
+        """Moves time on by dt, 0 < dt <= max_time_step_size()."""
+        self._expect(Phase.STEPPING, "advance()")
+        if not (dt > 0) or dt > self.max_time_step_size() * (1 + 1e-12) + 1e-300:
+            raise CouplingError(f"Participant '{self.name}': advance({dt}) outside (0, "
+                                f"max_time_step_size() = {self.max_time_step_size()}]")
+        self._elapsed += dt
+        if self._elapsed >= self.window_size * (1 - _WINDOW_TOLERANCE):
+            self._elapsed = self.window_size
+            if self.role == "fluid":
+                self._phase = Phase.WINDOW_COMPLETE
+            else:
+                self._window_done()
+
+    def heartbeat(self) -> None:
+        """Tells the coupler "alive" now (the background thread does this on its own)."""
+        if self._channel is None:
+            raise CouplingError(f"Participant '{self.name}': heartbeat() called before initialize()")
+        e = pb.Envelope()
+        e.heartbeat.time = self.time()
+        self._channel.send(e)
+
+    def _start_heartbeats(self) -> None:
+        self._heartbeat_stop.clear()
+
+        def beat():
+            while not self._heartbeat_stop.wait(self.heartbeat_interval_s):
+                try:
+                    self.heartbeat()
+                except Exception:  # closed meanwhile, or the coupler is gone: the solver's
+                    return         # own receive reports that, with its deadline
+        self._heartbeat_thread = threading.Thread(target=beat, name=f"{self.name}-heartbeat",
+                                                  daemon=True)
+        self._heartbeat_thread.start()
+
+    def _stop_heartbeats(self) -> None:
+        self._heartbeat_stop.set()
+        if self._heartbeat_thread is not None:
+            if self._heartbeat_thread is not threading.current_thread():
+                self._heartbeat_thread.join()
+            self._heartbeat_thread = None
+
+    def finalize(self) -> None:
+        """Says Goodbye (after the last window) or, if called early, Error; then disconnects."""
+        if self._channel is None:
+            return
+        try:
+            self._stop_heartbeats()  # nothing may follow the Goodbye
+            if self._phase is not Phase.DONE:
+                self.report_error(f"finalize() before the last window (at window {self._window})")
+                self._phase = Phase.DONE
+                return
+            e = pb.Envelope()
+            e.goodbye.participant = self.name
+            e.goodbye.compute_s = self._total.compute_s
+            e.goodbye.wait_s = self._total.wait_s
+            self._channel.send(e)
+        finally:
+            self.close()
+
+    def report_error(self, reason: str) -> None:
+        """Tells the coupler this side failed, so it can stop the other one (best effort)."""
+        if self._channel is None:
+            return
+        try:
+            self._stop_heartbeats()
+            e = pb.Envelope()
+            e.error.participant = self.name
+            e.error.reason = str(reason)
+            self._channel.send(e)
+        except Exception:  # best effort: the coupler may be gone already
+            pass
+
+    def close(self) -> None:
+        """Disconnects (a pending Goodbye/Error may take up to 1 s to leave)."""
+        self._stop_heartbeats()
+        if self._channel is not None:
+            self._channel.close()
+            self._channel = None
+
+    def __enter__(self) -> "Participant":
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        """On an exception the coupler is told (Error) before the socket closes."""
+        if exc is not None and self._phase is not Phase.DONE:
+            self.report_error(f"{exc_type.__name__}: {exc}")
+        self.close()
+
+    # --- internals -------------------------------------------------------------------------
+    def _expect(self, phase: Phase, call: str) -> None:
+        if self._phase is not phase:
+            raise CouplingError(f"Participant '{self.name}': {call} called {self._phase.value}; "
+                                f"it belongs {phase.value}")
+
+    def _require_role(self, role: str, call: str) -> None:
+        if self.role != role:
+            raise CouplingError(f"Participant '{self.name}': {call} is the {role}'s call")
+
+    def _stamp(self, m) -> None:
+        now = _time.monotonic()
+        self._since.compute_s += now - self._mark
+        self._mark = now
+        m.compute_s = self._since.compute_s
+        m.wait_s = self._since.wait_s
+
+    def _note_exchange(self) -> None:
+        self._total.compute_s += self._since.compute_s
+        self._total.wait_s += self._since.wait_s
+        self._since = Timing()
+
+    def _window_done(self) -> None:
+        self._window += 1
+        self._elapsed = 0.0
+        self._phase = Phase.DONE if self._window >= self.windows else Phase.WINDOW_START
+
+    def _receive(self, expected: str, what: str, hard_deadline: float | None = None):
+        """The next message for us. Any message (a Heartbeat too) restarts the silence deadline
+        (timeout_s); `hard_deadline` (monotonic s) bounds the whole wait regardless. Stop and
+        Error end the run."""
+        wait_start = _time.monotonic()
+        self._since.compute_s += wait_start - self._mark
+        silence = wait_start + self.timeout_s
+        other = "solid" if self.role == "fluid" else "fluid"
+        while True:
+            deadline = silence if hard_deadline is None else min(silence, hard_deadline)
+            e = self._channel.receive(deadline - _time.monotonic())
+            if e is None and hard_deadline is not None and _time.monotonic() >= hard_deadline:
+                raise PeerError(f"Participant '{self.name}': no {what} from the coupler at "
+                                f"{self.endpoint} within connect_timeout = "
+                                f"{self.connect_timeout_s:g} s; did the coupler and the {other} "
+                                "start, with the same endpoint?")
+            if e is None:
+                raise PeerError(f"Participant '{self.name}': no {what} from the coupler at "
+                                f"{self.endpoint} within {self.timeout_s:g} s; the coupler (or the "
+                                f"{other} behind it) is dead or hung")
+            if e.protocol_version != PROTOCOL_VERSION:
+                raise CouplingError(f"Participant '{self.name}': the coupler speaks protocol "
+                                    f"{e.protocol_version}, this library speaks {PROTOCOL_VERSION}")
+            body = e.WhichOneof("body")
+            if body == "heartbeat":
+                silence = _time.monotonic() + self.timeout_s  # alive: extend the deadline
+                continue
+            if body == "stop":
+                raise PeerError(f"Participant '{self.name}': the coupler stopped the run: "
+                                f"{e.stop.reason}")
+            if body == "error":
+                raise CouplingError(f"Participant '{self.name}': the coupler refused: "
+                                    f"{e.error.reason}")
+            if body != expected:
+                raise CouplingError(f"Participant '{self.name}': expected {what} from the coupler, "
+                                    f"got {body_name(e)}")
+            break
+        now = _time.monotonic()
+        self._since.wait_s += now - wait_start
+        self._mark = now
+        return e

@@ -1,0 +1,183 @@
+"""The Python participant against the real coupler binary (a subprocess on a tiny case file):
+a Python solid and a Python fluid run a few windows; the record has one row per window and the
+third-law residual is round-off; refusals and a silent or failing side end the run cleanly."""
+import os
+import time
+import unittest
+
+import h5py
+import numpy as np
+import zmq
+
+from sphdem_coupling import CouplingError, Participant, PeerError, participant_options
+from sphdem_coupling._proto import pb
+
+from .helpers import CouplerProcess, TempDir, Worker, coupler_binary
+
+WINDOWS = 5
+WINDOW = 1e-3
+CASE = f"""# tiny case for the Python participant's integration test
+[case]
+name = "python_pair"
+end_time = {WINDOWS * WINDOW!r}
+
+[coupling]
+window = {WINDOW!r}
+timeout = {{timeout}}
+record_messages = true
+
+[output]
+enabled = false
+"""
+
+
+def run_solid(options, received, finalize_delay_s=0.0):
+    """Three particles moving at 1 m/s in x, four substeps per window."""
+    p = Participant("py_solid", "solid", **options)
+    with p:
+        p.initialize()
+        ids = np.array([7, 3, 11])
+        while p.is_coupling_ongoing():
+            if p.is_window_start():
+                t = p.time()
+                x = 0.1 + np.array([0.0, 0.01, 0.02]) + t
+                p.write_state(ids, x, [0.0, 0.01, 0.02], np.ones(3), np.zeros(3), np.full(3, 5e-3))
+                received.append(p.read_forces())
+            p.advance(min(p.max_time_step_size(), p.window_size / 4))
+        time.sleep(finalize_delay_s)
+        p.finalize()
+
+
+def run_fluid(options, sent, finalize_delay_s=0.0):
+    """A spring towards x = 0 on each particle (f = -1000 x), reaction the exact opposite sum."""
+    p = Participant("py_fluid", "fluid", **options)
+    with p:
+        p.initialize()
+        while p.is_coupling_ongoing():
+            if p.is_window_start():
+                s = p.read_state()
+            p.advance(min(p.max_time_step_size(), p.window_size / 3))
+            if p.is_window_complete():
+                fx = -1000.0 * s.x
+                fy = np.full(len(s), 0.5)
+                sent.append(fx)
+                p.write_forces(s.ids, fx, fy, -fx.sum(), -fy.sum())
+        time.sleep(finalize_delay_s)
+        p.finalize()
+
+
+@unittest.skipIf(coupler_binary() is None, "SPHDEM_COUPLER is not set (ctest sets it)")
+class RealCouplerTest(unittest.TestCase):
+    def setUp(self):
+        self._dir = TempDir()
+        self.dir = self._dir.__enter__()
+        self.run_dir = os.path.join(self.dir, "run")
+        self.case = os.path.join(self.dir, "case.toml")
+
+    def tearDown(self):
+        self._dir.__exit__(None, None, None)
+
+    def start(self, timeout=3.0):
+        with open(self.case, "w") as f:
+            f.write(CASE.format(timeout=timeout))
+        options = participant_options(self.case, self.run_dir)
+        return CouplerProcess(self.case, self.run_dir), options
+
+    def test_python_solid_and_fluid_run_windows_through_the_coupler(self):
+        coupler, options = self.start()
+        with coupler:
+            received, sent = [], []
+            solid = Worker(lambda: run_solid(options, received))
+            fluid = Worker(lambda: run_fluid(options, sent))
+            solid.start()
+            fluid.start()
+            solid.outcome()
+            fluid.outcome()
+            self.assertEqual(coupler.wait(), 0, coupler.output())
+        self.assertEqual(len(received), WINDOWS)
+        for f, fx in zip(received, sent):
+            np.testing.assert_array_equal(f.fx, fx)  # bitwise: the coupler relays, not alters
+            self.assertEqual(f.ids.tolist(), [7, 3, 11])
+        self.assertTrue(received[-1].final_window)
+        # The solid advanced: window 4 starts at t = 4 ms, its first particle at 0.104 m.
+        self.assertEqual(sent[4][0], -1000.0 * (0.1 + 4e-3))
+        with h5py.File(os.path.join(self.run_dir, "coupling.h5"), "r") as h5:
+            w = h5["windows"]
+            self.assertEqual(w["window"][:].tolist(), list(range(WINDOWS)))
+            np.testing.assert_allclose(w["time"][:], np.arange(WINDOWS) * WINDOW, atol=1e-15)
+            self.assertEqual(w["interface_particles"][:].tolist(), [3] * WINDOWS)
+            np.testing.assert_allclose(w["force_x"][:], [fx.sum() for fx in sent], rtol=1e-12)
+            np.testing.assert_allclose(w["force_y"][:], 1.5, rtol=1e-12)
+            # Third law: the reaction is the exact negative sum, so the residual is the round-off
+            # of summing three forces of ~100 N in double precision (<< 1e-10 N).
+            self.assertLess(float(np.max(w["residual"][:])), 1e-10)
+            self.assertTrue(np.all(w["solid_compute_s"][:] >= 0))
+            ids = h5["messages/w000002/state/ids"][:]
+            self.assertEqual(ids.tolist(), [7, 3, 11])
+            self.assertIn("solid_compute_s", h5["windows"].attrs.keys() | h5.attrs.keys())
+
+    def test_a_case_hash_that_differs_is_refused(self):
+        coupler, options = self.start()
+        with coupler:
+            options["case_hash"] = "0123456789abcdef"
+            p = Participant("py_fluid", "fluid", **options)
+            with self.assertRaisesRegex(CouplingError, "case hash 0123456789abcdef differs"):
+                p.initialize()
+            p.close()
+            self.assertNotEqual(coupler.wait(), 0)
+            self.assertIn("the participants must be started with the same case file",
+                          coupler.output())
+
+    def test_a_silent_fluid_is_named_and_the_solid_is_stopped(self):
+        coupler, options = self.start(timeout=1.0)
+        with coupler:
+            # A fluid that says Hello and then hangs: a raw DEALER, so not even heartbeats.
+            context = zmq.Context()
+            fluid = context.socket(zmq.DEALER)
+            fluid.setsockopt(zmq.LINGER, 0)
+            fluid.setsockopt(zmq.ROUTING_ID, b"fluid")
+            fluid.connect(options["endpoint"])
+            hello = pb.Envelope(protocol_version=1, sequence=1)
+            hello.hello.participant = "hung_fluid"
+            hello.hello.role = pb.ROLE_FLUID
+            hello.hello.case_hash = options["case_hash"]
+            fluid.send(hello.SerializeToString())
+            solid = Worker(lambda: run_solid(options, []))
+            solid.start()
+            t0 = time.monotonic()
+            # The coupler names the hung fluid and stops the solid; a coupler that does not send
+            # heartbeats to a waiting solid may be beaten to it by the solid's own deadline, which
+            # then blames the fluid behind the coupler. Either way: a PeerError, no hang.
+            with self.assertRaisesRegex(PeerError, r"stopped the run: coupler: no InterfaceForces "
+                                                   r"from the fluid \(hung_fluid\) within 1|"
+                                                   r"no InterfaceForces from the coupler .* within "
+                                                   r"1 s; the coupler \(or the fluid behind it\)"):
+                solid.outcome()
+            self.assertLess(time.monotonic() - t0, 6.0)  # the deadline, not a hang
+            fluid.close()
+            context.term()
+            self.assertEqual(coupler.wait(), 2)
+            self.assertIn("no InterfaceForces from the fluid (hung_fluid) within 1", coupler.output())
+
+    def test_a_failing_fluid_stops_the_coupler_and_the_solid(self):
+        coupler, options = self.start()
+        with coupler:
+            def fluid_fails():
+                with Participant("py_fluid", "fluid", **options) as p:
+                    p.initialize()
+                    p.read_state()
+                    raise RuntimeError("fluid diverged")
+            fluid = Worker(fluid_fails)
+            solid = Worker(lambda: run_solid(options, []))
+            fluid.start()
+            solid.start()
+            with self.assertRaisesRegex(RuntimeError, "fluid diverged"):
+                fluid.outcome()
+            with self.assertRaisesRegex(PeerError, r"stopped the run: coupler: the fluid \(py_fluid\) "
+                                                   "failed: RuntimeError: fluid diverged"):
+                solid.outcome()
+            self.assertEqual(coupler.wait(), 2)
+
+
+if __name__ == "__main__":
+    unittest.main()
