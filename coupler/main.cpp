@@ -53,6 +53,12 @@ int main(int argc, char** argv) {
     o.windowSize = coupling.window;
     o.endTime = caseSettings.endTime;
     o.timeoutSeconds = coupling.timeout;
+    o.heartbeatSeconds = coupling.heartbeatInterval;
+    o.connectTimeoutSeconds = coupling.connectTimeout;
+    if (!(coupling.heartbeatInterval < coupling.timeout))
+      throw ConfigError(casePath + ": [coupling] heartbeat_interval = " +
+                        std::to_string(coupling.heartbeatInterval) + " must be less than timeout = " +
+                        std::to_string(coupling.timeout) + ", or a live peer would be taken for dead");
     o.recordPath = runDir + "/coupling.h5";
     o.recordMessages = coupling.recordMessages;
     coupling::Coupler coupler(o);

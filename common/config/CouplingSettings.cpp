@@ -13,7 +13,11 @@ void declare(Schema& s, CouplingSettings& c) {
       "\"ipc\" (a socket file coupler.ipc in the run directory) or a ZeroMQ URL such as "
       "\"tcp://0.0.0.0:5555\" (coupler) / \"tcp://host:5555\" (solvers)");
   s.real("timeout", c.timeout).unit("s").positive().doc(
-      "Deadline of every receive; a peer silent for longer is reported dead");
+      "A peer silent for this long (no data, no heartbeat) is reported dead and the run stops");
+  s.real("heartbeat_interval", c.heartbeatInterval).unit("s").positive().doc(
+      "Interval of the heartbeats each side sends while it computes or waits (< timeout)");
+  s.real("connect_timeout", c.connectTimeout).unit("s").positive().doc(
+      "Deadline for both participants to connect and say Hello at start-up");
   s.boolean("record_messages", c.recordMessages).doc(
       "Record every interface message in coupling.h5 (for replay)");
   s.choice("fluid_program", c.fluidProgram, {"fluid_sph"})

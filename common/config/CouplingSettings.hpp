@@ -11,7 +11,9 @@ struct CouplingSettings {
   double window = 1e-4;              // s
   std::string scheme = "serial_explicit";
   std::string endpoint = "ipc";      // "ipc" = ipc://<run dir>/coupler.ipc, or a full ZeroMQ URL
-  double timeout = 60.0;             // s, deadline of every receive
+  double timeout = 5.0;              // s, a peer silent this long is dead
+  double heartbeatInterval = 0.5;    // s, "alive" messages while computing or waiting
+  double connectTimeout = 60.0;      // s, deadline of the handshake (start-up)
   bool recordMessages = false;       // keep every message for replay
   std::string fluidProgram = "fluid_sph";  // what the launch script starts as the fluid
   std::string solidProgram = "solid_dem";  // ... and as the solid

@@ -15,6 +15,7 @@ ParticipantOptions participantOptions(const config::CaseFile& file, Role role,
   o.endpoint = config::resolveEndpoint(settings, runDirectory);
   o.caseHash = config::hashText(file.text());
   o.timeoutSeconds = settings.timeout;
+  o.connectTimeoutSeconds = settings.connectTimeout;
   o.program = name;
   if (settingsOut) *settingsOut = settings;
   return o;

@@ -48,19 +48,27 @@ void Coupler::stopAll(const std::string& reason) noexcept {
   }
 }
 
-void Coupler::receiveFrom(const std::string& from, int expected, const char* what,
-                          void* out) {
+void Coupler::receiveFrom(const std::string& from, int expected, const char* what, void* out,
+                          bool heartbeatOther) {
   auto* envelope = static_cast<v1::Envelope*>(out);
   const auto timeout = std::chrono::milliseconds(
       static_cast<long long>(std::llround(options_.timeoutSeconds * 1000.0)));
+  const auto slice = std::chrono::milliseconds(
+      std::max(1LL, static_cast<long long>(std::llround(options_.heartbeatSeconds * 1000.0))));
   auto deadline = Clock::now() + timeout;
   for (;;) {
     auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
-    auto r = channel_->receive(std::max(left, std::chrono::milliseconds(0)));
-    if (!r)
+    if (left.count() <= 0)
       throw PeerError("coupler: no " + std::string(what) + " from the " + from + " (" +
-                      (from == "fluid" ? fluidName_ : solidName_) + ") within " +
-                      std::to_string(options_.timeoutSeconds) + " s: it is dead or hung");
+                      (from == "fluid" ? fluidName_ : solidName_) + ") and no heartbeat within " +
+                      formatSeconds(options_.timeoutSeconds) + " s: it is dead or hung");
+    // Wait in heartbeat slices; after each, tell the side that waits for us that the coupler
+    // is alive (a send that fails means that side's connection is gone). The side we wait for
+    // is busy: it sends heartbeats itself, and must not be flooded.
+    auto r = channel_->receive(std::min(left, slice));
+    if (heartbeatOther && channel_->secondsSinceSend() >= options_.heartbeatSeconds)
+      sendHeartbeat(from == "fluid" ? "solid" : "fluid");
+    if (!r) continue;
     auto& e = r->envelope;
     if (e.protocol_version() != kProtocolVersion)
       throw CouplingError("coupler: the " + r->from + " sent protocol version " +
@@ -84,10 +92,21 @@ void Coupler::receiveFrom(const std::string& from, int expected, const char* wha
   }
 }
 
+void Coupler::sendHeartbeat(const std::string& peer) {
+  v1::Envelope e;
+  e.mutable_heartbeat()->set_time(0.0);
+  try {
+    channel_->send(e, peer, /*dontWait=*/true);
+  } catch (const PeerError&) {
+    throw PeerError("coupler: lost the connection to the " + peer + " (" +
+                    (peer == "fluid" ? fluidName_ : solidName_) + "): it exited or was killed");
+  }
+}
+
 void Coupler::handshake() {
   bool seenFluid = false, seenSolid = false;
   const auto timeout = std::chrono::milliseconds(
-      static_cast<long long>(std::llround(options_.timeoutSeconds * 1000.0)));
+      static_cast<long long>(std::llround(options_.connectTimeoutSeconds * 1000.0)));
   auto deadline = Clock::now() + timeout;
   while (!(seenFluid && seenSolid)) {
     auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
@@ -97,7 +116,7 @@ void Coupler::handshake() {
                       (!seenFluid && !seenSolid ? "fluid and the solid"
                        : !seenFluid             ? "fluid"
                                                 : "solid") +
-                      " within " + std::to_string(options_.timeoutSeconds) +
+                      " within " + formatSeconds(options_.connectTimeoutSeconds) +
                       " s at " + options_.endpoint + ": did it start, with the same endpoint?");
     auto refuse = [&](const std::string& why) {
       v1::Envelope e;
@@ -139,6 +158,7 @@ void Coupler::handshake() {
     w->set_windows(windows_);
     w->set_scheme("serial_explicit");
     w->set_timeout_s(options_.timeoutSeconds);
+    w->set_heartbeat_interval_s(options_.heartbeatSeconds);
     channel_->send(e, peer);
   }
 }
@@ -194,7 +214,7 @@ void Coupler::farewell() {
   while (!(fluidDone && solidDone)) {
     v1::Envelope e;
     const std::string who = !fluidDone ? "fluid" : "solid";
-    receiveFrom(who, v1::Envelope::kGoodbye, "Goodbye", &e);
+    receiveFrom(who, v1::Envelope::kGoodbye, "Goodbye", &e, /*heartbeatOther=*/false);
     (who == "fluid" ? fluidDone : solidDone) = true;
     if (record_) {
       record_->setAttribute(who + "_compute_s", e.goodbye().compute_s());

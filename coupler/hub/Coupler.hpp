@@ -19,7 +19,9 @@ struct CouplerOptions {
   double windowSize = 1e-4;  // s
   double startTime = 0.0;    // s
   double endTime = 0.0;      // s
-  double timeoutSeconds = 60;
+  double timeoutSeconds = 5;         // a participant silent this long is dead
+  double heartbeatSeconds = 0.5;     // heartbeats to the participants while waiting
+  double connectTimeoutSeconds = 60; // both must say Hello within this
   std::string recordPath;    // coupling.h5; empty = no record
   bool recordMessages = false;
 };
@@ -53,8 +55,10 @@ class Coupler {
   void farewell();
   /// Receives the next message that `from` must send (body `expected`), failing on a timeout,
   /// an Error, a message from the other side that is not a heartbeat, or a wrong body.
-  void receiveFrom(const std::string& from, int expected, const char* what, void* envelope);
+  void receiveFrom(const std::string& from, int expected, const char* what, void* envelope,
+                   bool heartbeatOther = true);
   void stopAll(const std::string& reason) noexcept;
+  void sendHeartbeat(const std::string& peer);
 
   CouplerOptions options_;
   std::unique_ptr<Channel> channel_;

@@ -45,18 +45,27 @@ Channel::Channel(Kind kind, const std::string& endpoint, const std::string& iden
 
 Channel::~Channel() = default;
 
-void Channel::send(v1::Envelope& e, const std::string& to) {
+void Channel::send(v1::Envelope& e, const std::string& to, bool dontWait) {
   e.set_protocol_version(kProtocolVersion);
   e.set_sequence(++sequence_);
   e.SerializeToString(&buffer_);
   try {
-    if (kind_ == Kind::Router) socket_->send(zmq::buffer(to), zmq::send_flags::sndmore);
-    socket_->send(zmq::buffer(buffer_), zmq::send_flags::none);
+    const auto flags = dontWait ? zmq::send_flags::dontwait : zmq::send_flags::none;
+    if (kind_ == Kind::Router) {
+      if (!socket_->send(zmq::buffer(to), zmq::send_flags::sndmore | flags))
+        throw zmq::error_t();  // EAGAIN: the peer's queue is full
+    }
+    if (!socket_->send(zmq::buffer(buffer_), flags)) throw zmq::error_t();
   } catch (const zmq::error_t& err) {
     throw PeerError("cannot send " + bodyName(e) + (to.empty() ? "" : " to the " + to) + ": " +
                     err.what() + (kind_ == Kind::Router ? " (is it still connected?)" : ""));
   }
   bytesSent_ += buffer_.size();
+  lastSend_ = std::chrono::steady_clock::now();
+}
+
+double Channel::secondsSinceSend() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - lastSend_).count();
 }
 
 std::optional<Received> Channel::receive(std::chrono::milliseconds timeout) {

@@ -32,7 +32,8 @@ class Channel {
   Channel& operator=(const Channel&) = delete;
 
   /// Stamps protocol version and sequence number and sends. `to` is the routing id (Router).
-  void send(v1::Envelope& e, const std::string& to = {});
+  /// With `dontWait`, a full queue is an error instead of a wait (PeerError).
+  void send(v1::Envelope& e, const std::string& to = {}, bool dontWait = false);
   /// Waits at most `timeout` for one message. Returns nullopt on timeout. Throws
   /// CouplingError on a frame that is not a valid Envelope (naming the sender and size).
   std::optional<Received> receive(std::chrono::milliseconds timeout);
@@ -40,6 +41,8 @@ class Channel {
   const std::string& endpoint() const { return endpoint_; }
   /// Bytes sent and received so far (payload).
   std::size_t bytesSent() const { return bytesSent_; }
+  /// Seconds since the last send (for heartbeats).
+  double secondsSinceSend() const;
 
  private:
   std::unique_ptr<zmq::context_t> context_;
@@ -49,6 +52,7 @@ class Channel {
   std::uint64_t sequence_ = 0;
   std::size_t bytesSent_ = 0;
   std::string buffer_;
+  std::chrono::steady_clock::time_point lastSend_ = std::chrono::steady_clock::now();
 };
 
 /// Human-readable name of an Envelope's body ("InterfaceState", ...).

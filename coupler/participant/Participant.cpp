@@ -34,19 +34,19 @@ void Participant::expectPhase(Phase p, const char* call) const {
                         phaseName(static_cast<int>(p)));
 }
 
-void Participant::receiveInto(void* out, int expectedBody, const char* what) {
+void Participant::receiveInto(void* out, int expectedBody, const char* what, double timeoutSeconds) {
   auto* envelope = static_cast<v1::Envelope*>(out);
   sinceLast_.computeSeconds += secondsSince(lastMark_);
   auto waitStart = Clock::now();
-  const auto timeout = std::chrono::milliseconds(
-      static_cast<long long>(std::llround(options_.timeoutSeconds * 1000.0)));
+  const auto timeout =
+      std::chrono::milliseconds(static_cast<long long>(std::llround(timeoutSeconds * 1000.0)));
   auto deadline = waitStart + timeout;
   for (;;) {
     auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
     auto r = channel_->receive(std::max(left, std::chrono::milliseconds(0)));
     if (!r)
       throw PeerError("Participant '" + options_.name + "': no " + what + " from the coupler at " +
-                      channel_->endpoint() + " within " + std::to_string(options_.timeoutSeconds) +
+                      channel_->endpoint() + " within " + formatSeconds(timeoutSeconds) +
                       " s; the coupler (or the " +
                       (options_.role == Role::Fluid ? "solid" : "fluid") +
                       " behind it) is dead or hung");
@@ -94,7 +94,7 @@ void Participant::initialize() {
   h->set_program(options_.program);
   channel_->send(hello);
   v1::Envelope welcome;
-  receiveInto(&welcome, v1::Envelope::kWelcome, "Welcome");
+  receiveInto(&welcome, v1::Envelope::kWelcome, "Welcome", options_.connectTimeoutSeconds);
   const auto& w = welcome.welcome();
   if (!(w.window_size() > 0) || !(w.end_time() > w.start_time()) || w.windows() == 0)
     throw CouplingError("Participant '" + options_.name +
@@ -103,6 +103,8 @@ void Participant::initialize() {
   startTime_ = w.start_time();
   endTime_ = w.end_time();
   windows_ = w.windows();
+  if (w.timeout_s() > 0) options_.timeoutSeconds = w.timeout_s();
+  heartbeatSeconds_ = w.heartbeat_interval_s();
   window_ = 0;
   elapsedInWindow_ = 0;
   phase_ = Phase::WindowStart;
@@ -150,7 +152,7 @@ InterfaceForces Participant::readForces() {
   expectPhase(Phase::AwaitForces, "readForces()");
   noteExchange();
   v1::Envelope e;
-  receiveInto(&e, v1::Envelope::kForces, "InterfaceForces");
+  receiveInto(&e, v1::Envelope::kForces, "InterfaceForces", options_.timeoutSeconds);
   InterfaceForces f;
   fromMessage(e.forces(), f);
   if (f.window != window_)
@@ -166,7 +168,7 @@ InterfaceState Participant::readState() {
     throw CouplingError("Participant '" + options_.name + "': readState() is the fluid's call");
   expectPhase(Phase::WindowStart, "readState()");
   v1::Envelope e;
-  receiveInto(&e, v1::Envelope::kState, "InterfaceState");
+  receiveInto(&e, v1::Envelope::kState, "InterfaceState", options_.timeoutSeconds);
   InterfaceState s;
   fromMessage(e.state(), s);
   if (s.window != window_)
@@ -211,6 +213,12 @@ void Participant::advance(double dt) {
                         ") outside (0, maxTimeStepSize() = " + std::to_string(maxTimeStepSize()) +
                         "]");
   elapsedInWindow_ += dt;
+  // Slow is not dead: while the solver computes, tell the coupler we are alive.
+  if (heartbeatSeconds_ > 0 && channel_->secondsSinceSend() > heartbeatSeconds_) {
+    v1::Envelope hb;
+    hb.mutable_heartbeat()->set_time(time());
+    channel_->send(hb);
+  }
   if (elapsedInWindow_ >= windowSize_ * (1 - kWindowTolerance)) {
     elapsedInWindow_ = windowSize_;
     if (options_.role == Role::Fluid)

@@ -36,7 +36,10 @@ struct ParticipantOptions {
   Role role = Role::Fluid;
   std::string endpoint;        // e.g. "ipc://runs/gate/coupler.ipc" or "tcp://host:5555"
   std::string caseHash;        // must equal the coupler's
-  double timeoutSeconds = 60;  // deadline of every receive
+  double timeoutSeconds = 5;   // until the Welcome: a coupler silent this long is dead;
+                               // after it, the coupler's Welcome.timeout_s applies
+  double connectTimeoutSeconds = 60;  // deadline for the Welcome (the coupler may wait for
+                                      // the other participant to start)
   std::string program = "sphdem";
 };
 
@@ -89,7 +92,8 @@ class Participant {
   enum class Phase { Created, WindowStart, AwaitForces, Stepping, WindowComplete, Done };
   void expectPhase(Phase p, const char* call) const;
   /// Receives the next message for us, answering Stop/Error with a PeerError.
-  void receiveInto(void* envelope, int expectedBody, const char* what);
+  /// Receives the next message for us (heartbeats extend the deadline; Stop/Error throw).
+  void receiveInto(void* envelope, int expectedBody, const char* what, double timeoutSeconds);
   void windowDone();
   void noteExchange();
 
@@ -99,6 +103,7 @@ class Participant {
   double windowSize_ = 0, startTime_ = 0, endTime_ = 0;
   std::uint64_t windows_ = 0, window_ = 0;
   double elapsedInWindow_ = 0;
+  double heartbeatSeconds_ = 0;
   std::vector<std::int64_t> stateIds_;
   Timing sinceLast_;
   Timing total_;

@@ -2,6 +2,7 @@
 // Protocol constants and the error types of the participant library. The library depends on
 // the generated protobuf code and ZeroMQ only, so another code can link it without our solvers.
 #include <cstdint>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -13,6 +14,13 @@ inline constexpr std::uint32_t kProtocolVersion = 1;
 
 enum class Role { Fluid, Solid };
 inline const char* roleName(Role r) { return r == Role::Fluid ? "fluid" : "solid"; }
+
+/// "0.5", "60": seconds for messages.
+inline std::string formatSeconds(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", s);
+  return buf;
+}
 
 /// A coupling failure: a peer's invalid message, a refused handshake, a misuse of the lifecycle.
 class CouplingError : public std::runtime_error {

@@ -3,6 +3,7 @@
 #include <hdf5.h>
 
 #include <cmath>
+#include <thread>
 #include <zmq.hpp>
 
 #include "CouplerFixture.hpp"
@@ -186,7 +187,7 @@ TEST_F(CouplerFixture, SilentSolidIsNamedAfterTheDeadline) {
   auto t0 = std::chrono::steady_clock::now();
   std::string hubError = errorOf(hub);
   double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_NE(hubError.find("no InterfaceState from the solid (test_solid) within 0.5"),
+  EXPECT_NE(hubError.find("no InterfaceState from the solid (test_solid) and no heartbeat within 0.5 s"),
             std::string::npos)
       << hubError;
   EXPECT_LT(waited, 3.0);  // the deadline (0.5 s), not a hang
@@ -197,6 +198,40 @@ TEST_F(CouplerFixture, SilentSolidIsNamedAfterTheDeadline) {
   } catch (const PeerError& e) {
     EXPECT_NE(std::string(e.what()).find("stopped the run"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace sphdem::coupling::testing
+
+namespace sphdem::coupling::testing {
+
+// Slow is not dead: a fluid that needs 1.2 s per window, three times the silence deadline of
+// 0.4 s, finishes because its advance() calls send heartbeats (every 0.1 s) and the coupler
+// heartbeats the waiting solid.
+TEST_F(CouplerFixture, HeartbeatsKeepASlowSideAlive) {
+  auto o = couplerOptions(2, 0.4);
+  o.heartbeatSeconds = 0.1;
+  auto hub = startCoupler(o);
+  std::vector<double> rx;
+  auto solid = std::async(std::launch::async,
+                          [&] { runSolid(participantOptions(Role::Solid), &rx); });
+  Participant fluid(participantOptions(Role::Fluid));
+  fluid.initialize();
+  while (fluid.isCouplingOngoing()) {
+    InterfaceState s = fluid.readState();
+    while (!fluid.isWindowComplete()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      fluid.advance(std::min(fluid.maxTimeStepSize(), fluid.windowSize() / 24));
+    }
+    InterfaceForces f;
+    f.ids = s.ids;
+    f.fx.assign(s.size(), 0.0);
+    f.fy.assign(s.size(), 0.0);
+    fluid.writeForces(f);
+  }
+  fluid.finalize();
+  EXPECT_EQ(errorOf(solid), "");
+  EXPECT_EQ(errorOf(hub), "");
+  EXPECT_EQ(rx.size(), 6u);
 }
 
 }  // namespace sphdem::coupling::testing

@@ -15,7 +15,7 @@ TEST(Participant, NoCouplerIsADeadlineNotAHang) {
   o.name = "lonely";
   o.role = Role::Solid;
   o.endpoint = "ipc:///tmp/sphdem_no_coupler_here.ipc";
-  o.timeoutSeconds = 0.3;
+  o.connectTimeoutSeconds = 0.3;
   Participant p(o);
   auto t0 = std::chrono::steady_clock::now();
   try {
