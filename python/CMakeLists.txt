@@ -49,3 +49,12 @@ foreach(suite test_case test_interface test_lifecycle test_coupler_integration)
   set_tests_properties(python.${suite} PROPERTIES ENVIRONMENT "${test_env}" TIMEOUT 60
                        LABELS python)
 endforeach()
+
+# The LAMMPS solid (solid_lammps/, a Python participant too): its [solid] checks, its lattice and
+# a 10-window coupled run through the real coupler. The coupled part is skipped where
+# python3-lammps is missing.
+add_test(NAME solid_lammps.test_lammps_solid
+         COMMAND ${SPHDEM_PYTHON} -m unittest -v tests.test_lammps_solid
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../solid_lammps)
+set_tests_properties(solid_lammps.test_lammps_solid PROPERTIES ENVIRONMENT "${test_env}"
+                     TIMEOUT 90 LABELS "python;lammps")

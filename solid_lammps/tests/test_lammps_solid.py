@@ -1,0 +1,196 @@
+"""The LAMMPS solid: its [solid] checks, its lattice, and a short coupled run through the real
+coupler with the fake fluid (skipped without python3-lammps or SPHDEM_COUPLER)."""
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, HERE)
+
+import lattice  # noqa: E402
+import solid_config  # noqa: E402
+from schema import ConfigError  # noqa: E402
+
+SOLID = """
+[solid]
+density = 1100.0
+youngs_modulus = 12.0e6
+poisson_ratio = 0.3333333333333333
+{extra}
+[solid.damping]
+model = "viscous"
+viscous_rate = 160.0
+
+[[solid.bodies]]
+name = "gate"
+origin = [0.1, 0.0]
+size = [0.005, {height!r}]
+radius = 0.000469
+row_direction = "y"
+{body_extra}
+[[solid.boundaries]]
+name = "clamp"
+kind = "clamp"
+min = [0.0, {clamp!r}]
+max = [1.0, 1.0]
+"""
+
+
+def case_text(end_time=0.005, extra="", body_extra="", height=0.082, clamp=0.079):
+    return (f'[case]\nname = "lammps_test"\nend_time = {end_time!r}\n'
+            '[coupling]\nwindow = 1e-3\ntimeout = 10.0\nsolid_program = "lammps"\n'
+            '[output]\nframe_interval = 0.002\n'
+            + SOLID.format(extra=extra, body_extra=body_extra, height=height, clamp=clamp))
+
+
+def parse(text):
+    import tomllib
+    return solid_config.load(tomllib.loads(text), "case.toml")
+
+
+class ConfigTest(unittest.TestCase):
+    def test_a_valid_gate_parses_with_defaults(self):
+        c = parse(case_text())
+        s = c["solid"]
+        self.assertEqual(s["thickness"], 1.0)
+        self.assertEqual(s["bodies"][0]["row_direction"], "y")
+        self.assertEqual(s["damping"]["model"], "viscous")
+        # K_n = E δ / (√3 (1 − ν)) at ν = 1/3 is √3 E δ / 2.
+        self.assertAlmostEqual(solid_config.bond_stiffness(s), math.sqrt(3) / 2 * 12e6, delta=1e-3)
+
+    def test_errors_name_the_key(self):
+        cases = [
+            (dict(extra="densty = 1.0"), r"\[solid\]: unknown key 'densty'. Did you mean 'density'\?"),
+            (dict(body_extra='shape = "circle"'), r"'shape' = 'circle' is not one of 'rectangle'"),
+            (dict(extra="bond_moment = true"), "bond_moment = true: no bond style"),
+            (dict(extra="walls = []"), "'walls' is not available in this driver"),
+            (dict(extra="youngs_modulus_ = 1"), "unknown key 'youngs_modulus_'"),
+            (dict(extra='thickness = "thick"'), "'thickness' must be a number"),
+            (dict(extra="mass_scale = -1.0"), "'mass_scale' = -1.0 must be > 0"),
+        ]
+        for kw, pattern in cases:
+            with self.subTest(pattern=pattern), self.assertRaisesRegex(ConfigError, pattern):
+                parse(case_text(**kw))
+        with self.assertRaisesRegex(ConfigError, r"'row_direction' = 'z' is not one of 'x', 'y'"):
+            parse(case_text().replace('row_direction = "y"', 'row_direction = "z"'))
+
+    def test_poisson_ratio_other_than_one_third_is_refused_with_the_reason(self):
+        text = case_text().replace("poisson_ratio = 0.3333333333333333", "poisson_ratio = 0.3")
+        with self.assertRaisesRegex(ConfigError, "poisson_ratio = 0.3: the LAMMPS solid's bonds are "
+                                                 "central .* has ν = 1/3 exactly"):
+            parse(text)
+
+    def test_solid_dem_keys_that_lammps_cannot_honour_say_why(self):
+        text = case_text().replace('model = "viscous"\nviscous_rate = 160.0',
+                                   'model = "local"')
+        with self.assertRaisesRegex(ConfigError, r"'model' = 'local' is not one of 'none', 'viscous'"):
+            parse(text)
+        text = case_text() + '\n[solid.stop]\nat_equilibrium = true\n'
+        with self.assertRaisesRegex(ConfigError, "'stop' is not available in this driver"):
+            parse(text)
+        text = case_text().replace('kind = "clamp"', 'kind = "clamp"\nforce = [0.0, 1.0]')
+        with self.assertRaisesRegex(ConfigError, "'force' is not available in this driver: only "
+                                                 "kind = \"clamp\""):
+            parse(text)
+
+    def test_the_reference_lists_every_section(self):
+        ref = solid_config.reference()
+        for heading in ("## [case]", "## [output]", "## [solid]", "## [solid.bodies]",
+                        "## [solid.damping]", "## [solid.boundaries]"):
+            self.assertIn(heading, ref)
+
+
+class LatticeTest(unittest.TestCase):
+    def test_rows_along_y_fill_the_5_mm_gate_with_6_rows(self):
+        lat = lattice.build({"origin": [0.1, 0.0], "size": [0.005, 0.082], "radius": 0.000469,
+                             "row_direction": "y"}, [{"min": [0.0, 0.079], "max": [1.0, 1.0]}])
+        columns = sorted(set(np.round(lat.x, 9)))
+        self.assertEqual(len(columns), 6)
+        # Outer envelope 2r + 5√3 r = 4.9996 mm: inside the 5 mm.
+        self.assertLess(lat.x.max() + 0.000469 - 0.1, 0.005 + 1e-12)
+        counts = lat.bond_counts()
+        self.assertEqual(counts.max(), 6)
+        self.assertTrue(np.all(counts[lat.surface()] < 6))
+        # Every bond joins touching discs (length 2r).
+        d = np.hypot(*(np.stack([lat.x, lat.y])[:, lat.bonds[:, 0]] -
+                       np.stack([lat.x, lat.y])[:, lat.bonds[:, 1]]))
+        np.testing.assert_allclose(d, 2 * 0.000469, rtol=1e-9)
+        self.assertTrue(np.all(lat.y[lat.clamped] >= 0.079))
+        self.assertTrue(lat.clamped.sum() > 0)
+
+    def test_rows_along_x_match_solid_dems_packing(self):
+        # solid_dem's HexPacking: 5 and 4 discs alternately across 5 mm at r = 0.5 mm, rows √3 r
+        # apart; 94 rows in 0.082 m.
+        x, y, row = lattice.rectangle([0.0, 0.0], [0.005, 0.082], 0.0005, "x")
+        self.assertEqual(row.max() + 1, 94)
+        self.assertEqual(np.bincount(row)[:2].tolist(), [5, 4])
+        self.assertAlmostEqual(y[row == 1][0] - y[row == 0][0], math.sqrt(3) * 0.0005, delta=1e-15)
+
+
+def lammps_available() -> bool:
+    try:
+        sys.path.insert(0, HERE)
+        from lammps_engine import open_lammps
+        lmp = open_lammps(os.devnull)
+        lmp.close()
+        return True
+    except Exception:
+        return False
+
+
+@unittest.skipUnless(os.environ.get("SPHDEM_COUPLER") and lammps_available(),
+                     "needs SPHDEM_COUPLER and python3-lammps")
+class CoupledRunTest(unittest.TestCase):
+    def test_the_gate_deflects_downstream_through_the_coupler(self):
+        d = tempfile.mkdtemp(prefix="lammps_solid_")
+        try:
+            case = os.path.join(d, "case.toml")
+            with open(case, "w") as f:
+                f.write(case_text(end_time=0.01))
+            run = os.path.join(d, "run")
+            os.makedirs(run)
+            procs = [subprocess.Popen([os.environ["SPHDEM_COUPLER"], case, "--out", run],
+                                      stdout=subprocess.PIPE, stderr=subprocess.STDOUT),
+                     subprocess.Popen([sys.executable, os.path.join(HERE, "fake_fluid.py"), case,
+                                       "--out", run, "--pressure", "200", "--ramp", "0",
+                                       "--below", "0.079"], stdout=subprocess.PIPE,
+                                      stderr=subprocess.STDOUT),
+                     subprocess.Popen([sys.executable, os.path.join(HERE, "lammps_solid.py"), case,
+                                       "--out", run], stdout=subprocess.PIPE,
+                                      stderr=subprocess.STDOUT)]
+            outs = []
+            for p in procs:
+                try:
+                    outs.append(p.communicate(timeout=30)[0].decode())
+                except subprocess.TimeoutExpired:
+                    p.kill()
+                    outs.append(p.communicate()[0].decode())
+            for p, out in zip(procs, outs):
+                self.assertEqual(p.returncode, 0, "\n".join(outs))
+            import h5py
+            with h5py.File(os.path.join(run, "coupling.h5"), "r") as h5:
+                self.assertEqual(h5["windows/window"][:].tolist(), list(range(10)))
+                self.assertLess(float(np.max(h5["windows/residual"][:])), 1e-10)
+                # 200 Pa on the free length: q L = 200 N/m × 0.079 m (the face discs' tributary
+                # heights 2r sum to within one disc of L).
+                np.testing.assert_allclose(h5["windows/force_x"][:], 200 * 0.079, rtol=0.02)
+            with h5py.File(os.path.join(run, "solid_lammps.h5"), "r") as h5:
+                dx = h5["series/tip_dx"][:]
+                self.assertTrue(np.all(np.isfinite(dx)))
+                # Pushed in +x from rest: the tip moves downstream (10 ms is ~1/8 of the first
+                # period, so it is still on its way) and the record holds every window.
+                self.assertGreater(float(h5["series"].attrs["final_tip_dx"]), 0.0)
+                self.assertEqual(len(dx), 10)
+                self.assertGreater(h5.attrs["particle_steps_per_s"], 0)
+        finally:
+            shutil.rmtree(d, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    unittest.main()
