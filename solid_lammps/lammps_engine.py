@@ -151,6 +151,15 @@ class LammpsSolid:
         f[local, 0] = fx * self.thickness
         f[local, 1] = fy * self.thickness
 
+    def steps_within(self, seconds: float) -> int:
+        """Steps that take about `seconds` of wall time at the speed measured so far (all of
+        them when `seconds` is 0, i.e. no heartbeats are asked for)."""
+        if not seconds > 0:
+            return 1 << 30
+        if self.steps == 0 or self.run_seconds <= 0:
+            return 50
+        return max(1, int(seconds * self.steps / self.run_seconds))
+
     def run(self, n: int) -> None:
         t0 = time.perf_counter()
         self.lmp.command(f"run {n} pre no post no")

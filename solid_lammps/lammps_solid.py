@@ -136,8 +136,14 @@ def run(args) -> int:
                 engine.set_forces(f.ids - 1, f.fx, f.fy)
                 ke = 0.5 * engine.mass * float(np.sum(vx * vx + vy * vy))
                 writer.row((t, x[tip] - x0, y[tip] - y0, float(f.fx.sum()), float(f.fy.sum()), ke))
-            engine.run(substeps)  # the whole window, at the stable step
-            p.advance(p.max_time_step_size())
+            # The window at the stable step, in chunks short enough (wall time) for advance()
+            # to send the heartbeats that tell the coupler a slow solid is not a dead one.
+            left = substeps
+            while left > 0:
+                chunk = min(left, engine.steps_within(0.5 * p.heartbeat_interval_s))
+                engine.run(chunk)
+                left -= chunk
+                p.advance(p.max_time_step_size() if left == 0 else chunk * engine.dt)
         x, y, vx, vy = engine.positions()
         writer.frame(p.time(), x, y, vx, vy)
         writer.file["series"].attrs["final_tip_dx"] = x[tip] - x0

@@ -2,7 +2,6 @@
 on every receive (the Python twin of coupler/participant/Channel.cpp)."""
 from __future__ import annotations
 
-import threading
 import time
 
 import zmq
@@ -38,38 +37,33 @@ class Channel:
             raise CouplingError(f"cannot connect to endpoint '{endpoint}': {e}") from None
         self._sequence = 0
         self.bytes_sent = 0
-        # ZeroMQ sockets are not thread-safe: the heartbeat thread and the solver's thread take
-        # turns under this lock (which is also the memory barrier ZeroMQ asks for).
-        self._lock = threading.Lock()
+        self.last_send = time.monotonic()
 
     def send(self, envelope) -> None:
         """Stamps protocol version and sequence number and sends."""
-        with self._lock:
-            if self._socket is None:
-                raise PeerError(f"cannot send {body_name(envelope)}: the channel is closed")
-            self._sequence += 1
-            envelope.protocol_version = PROTOCOL_VERSION
-            envelope.sequence = self._sequence
-            data = envelope.SerializeToString()
-            try:
-                self._socket.send(data, zmq.NOBLOCK)
-            except zmq.ZMQError as e:
-                raise PeerError(f"cannot send {body_name(envelope)}: {e}") from None
-            self.bytes_sent += len(data)
+        if self._socket is None:
+            raise PeerError(f"cannot send {body_name(envelope)}: the channel is closed")
+        self._sequence += 1
+        envelope.protocol_version = PROTOCOL_VERSION
+        envelope.sequence = self._sequence
+        data = envelope.SerializeToString()
+        try:
+            # Never block: a full queue means the coupler is gone or stuck.
+            self._socket.send(data, zmq.NOBLOCK)
+        except zmq.ZMQError as e:
+            raise PeerError(f"cannot send {body_name(envelope)}: {e}") from None
+        self.bytes_sent += len(data)
+        self.last_send = time.monotonic()
+
+    def seconds_since_send(self) -> float:
+        return time.monotonic() - self.last_send
 
     def receive(self, timeout_s: float):
         """One Envelope, or None when nothing came within `timeout_s`. A frame that is not a
         valid Envelope, or a multi-frame message, raises CouplingError."""
-        end = time.monotonic() + max(timeout_s, 0.0)
-        while True:
-            # Poll in short slices so that the heartbeat thread can send in between.
-            left = end - time.monotonic()
-            with self._lock:
-                if self._socket.poll(max(0, min(50, int(round(left * 1000.0)))), zmq.POLLIN):
-                    frames = self._socket.recv_multipart()
-                    break
-            if left <= 0:
-                return None
+        if not self._socket.poll(max(0, int(round(timeout_s * 1000.0))), zmq.POLLIN):
+            return None
+        frames = self._socket.recv_multipart()
         if len(frames) != 1:
             raise CouplingError("malformed message from the coupler: more than one frame")
         envelope = pb.Envelope()
@@ -81,10 +75,9 @@ class Channel:
         return envelope
 
     def close(self) -> None:
-        with self._lock:
-            if self._socket is not None:
-                self._socket.close()
-                self._socket = None
+        if self._socket is not None:
+            self._socket.close()
+            self._socket = None
         if self._context is not None:
             self._context.term()
             self._context = None

@@ -22,7 +22,6 @@ Solid loop:                                       Fluid loop:
 from __future__ import annotations
 
 import enum
-import threading
 import time as _time
 
 from . import interface
@@ -62,14 +61,16 @@ class Participant:
     role      "fluid" or "solid" (also the ZeroMQ routing id)
     endpoint  e.g. "ipc:///abs/run/coupler.ipc" or "tcp://host:5555" (case.resolve_endpoint)
     case_hash 16 hex digits, must equal the coupler's (case.case_hash(path))
-    timeout_s until the Welcome: a coupler silent this long (no message, no heartbeat) is dead;
-              after it, the coupler's Welcome.timeout_s applies to every receive
-    connect_timeout_s  deadline for the Welcome (the coupler may wait for the other side to start)
+    timeout_s silence deadline of every receive until the Welcome brings the coupler's own
+              (Welcome.timeout_s): a peer silent this long (no data, no heartbeat) is dead
+    connect_timeout_s  deadline for the Welcome (the coupler waits for the other side to start)
     program   program and version, for the coupler's log
 
-    From the Welcome on, a background thread sends a Heartbeat every
-    Welcome.heartbeat_interval_s (proto/README.md §4), so a long solver step (a LAMMPS run, a
-    slow Python loop) is not taken for a dead peer; it stops before Goodbye or Error.
+    Slow is not dead (proto/README.md §4): advance() sends a Heartbeat whenever
+    Welcome.heartbeat_interval_s has passed since this side's last message, as the C++ library
+    does, so a solver that advances in steps shorter than the interval is never taken for dead,
+    and one that hangs is. A solver call longer than the interval should be split (see
+    solid_lammps/lammps_solid.py) or call heartbeat() itself.
     """
 
     def __init__(self, name: str, role: str, endpoint: str, case_hash: str,
@@ -88,8 +89,6 @@ class Participant:
         self.connect_timeout_s = float(connect_timeout_s)
         self.heartbeat_interval_s = 0.0
         self.program = program
-        self._heartbeat_stop = threading.Event()
-        self._heartbeat_thread: threading.Thread | None = None
         self._channel: Channel | None = None
         self._phase = Phase.CREATED
         self.window_size = 0.0
@@ -116,7 +115,7 @@ class Participant:
         e.hello.case_hash = self.case_hash
         e.hello.program = self.program
         self._channel.send(e)
-        w = self._receive("welcome", "Welcome", _time.monotonic() + self.connect_timeout_s).welcome
+        w = self._receive("welcome", "Welcome", self.connect_timeout_s).welcome
         if not (w.window_size > 0) or not (w.end_time > w.start_time) or w.windows == 0:
             raise CouplingError(f"Participant '{self.name}': invalid Welcome (window_size, "
                                 "start_time, end_time, windows)")
@@ -126,9 +125,7 @@ class Participant:
         self.windows = w.windows
         if w.timeout_s > 0:
             self.timeout_s = w.timeout_s
-        # A coupler that announces no interval still gets heartbeats, well inside its deadline.
-        self.heartbeat_interval_s = getattr(w, "heartbeat_interval_s", 0.0) or self.timeout_s / 4
-        self._start_heartbeats()
+        self.heartbeat_interval_s = w.heartbeat_interval_s  # 0: the coupler wants none
         self._window = 0
         self._elapsed = 0.0
         self._phase = Phase.WINDOW_START
@@ -188,7 +185,7 @@ class Participant:
         self._require_role("solid", "read_forces()")
         self._expect(Phase.AWAIT_FORCES, "read_forces()")
         self._note_exchange()
-        m = self._receive("forces", "InterfaceForces").forces
+        m = self._receive("forces", "InterfaceForces", self.timeout_s).forces
         f = InterfaceForces(ids=interface.as_ids(m.ids, "ids", "InterfaceForces", "coupler"),
                             fx=interface.as_reals(m.fx, "fx", "InterfaceForces", "coupler"),
                             fy=interface.as_reals(m.fy, "fy", "InterfaceForces", "coupler"),
@@ -206,7 +203,7 @@ class Participant:
         """Fluid: the solid's interface state for this window."""
         self._require_role("fluid", "read_state()")
         self._expect(Phase.WINDOW_START, "read_state()")
-        m = self._receive("state", "InterfaceState").state
+        m = self._receive("state", "InterfaceState", self.timeout_s).state
         r = lambda v, f: interface.as_reals(v, f, "InterfaceState", "coupler")  # noqa: E731
         s = InterfaceState(ids=interface.as_ids(m.ids, "ids", "InterfaceState", "coupler"),
                            x=r(m.x, "x"), y=r(m.y, "y"), vx=r(m.vx, "vx"), vy=r(m.vy, "vy"),
@@ -252,6 +249,10 @@ class Participant:
             raise CouplingError(f"Participant '{self.name}': advance({dt}) outside (0, "
                                 f"max_time_step_size() = {self.max_time_step_size()}]")
         self._elapsed += dt
+        # Slow is not dead: while the solver computes, tell the coupler we are alive.
+        if (self.heartbeat_interval_s > 0 and
+                self._channel.seconds_since_send() > self.heartbeat_interval_s):
+            self.heartbeat()
         if self._elapsed >= self.window_size * (1 - _WINDOW_TOLERANCE):
             self._elapsed = self.window_size
             if self.role == "fluid":
@@ -260,39 +261,18 @@ class Participant:
                 self._window_done()
 
     def heartbeat(self) -> None:
-        """Tells the coupler "alive" now (the background thread does this on its own)."""
+        """Tells the coupler "alive" now (advance() does this on its own between steps)."""
         if self._channel is None:
             raise CouplingError(f"Participant '{self.name}': heartbeat() called before initialize()")
         e = pb.Envelope()
         e.heartbeat.time = self.time()
         self._channel.send(e)
 
-    def _start_heartbeats(self) -> None:
-        self._heartbeat_stop.clear()
-
-        def beat():
-            while not self._heartbeat_stop.wait(self.heartbeat_interval_s):
-                try:
-                    self.heartbeat()
-                except Exception:  # closed meanwhile, or the coupler is gone: the solver's
-                    return         # own receive reports that, with its deadline
-        self._heartbeat_thread = threading.Thread(target=beat, name=f"{self.name}-heartbeat",
-                                                  daemon=True)
-        self._heartbeat_thread.start()
-
-    def _stop_heartbeats(self) -> None:
-        self._heartbeat_stop.set()
-        if self._heartbeat_thread is not None:
-            if self._heartbeat_thread is not threading.current_thread():
-                self._heartbeat_thread.join()
-            self._heartbeat_thread = None
-
     def finalize(self) -> None:
         """Says Goodbye (after the last window) or, if called early, Error; then disconnects."""
         if self._channel is None:
             return
         try:
-            self._stop_heartbeats()  # nothing may follow the Goodbye
             if self._phase is not Phase.DONE:
                 self.report_error(f"finalize() before the last window (at window {self._window})")
                 self._phase = Phase.DONE
@@ -310,7 +290,6 @@ class Participant:
         if self._channel is None:
             return
         try:
-            self._stop_heartbeats()
             e = pb.Envelope()
             e.error.participant = self.name
             e.error.reason = str(reason)
@@ -320,7 +299,6 @@ class Participant:
 
     def close(self) -> None:
         """Disconnects (a pending Goodbye/Error may take up to 1 s to leave)."""
-        self._stop_heartbeats()
         if self._channel is not None:
             self._channel.close()
             self._channel = None
@@ -361,32 +339,25 @@ class Participant:
         self._elapsed = 0.0
         self._phase = Phase.DONE if self._window >= self.windows else Phase.WINDOW_START
 
-    def _receive(self, expected: str, what: str, hard_deadline: float | None = None):
-        """The next message for us. Any message (a Heartbeat too) restarts the silence deadline
-        (timeout_s); `hard_deadline` (monotonic s) bounds the whole wait regardless. Stop and
-        Error end the run."""
+    def _receive(self, expected: str, what: str, timeout_s: float):
+        """The next message for us within `timeout_s` of silence: any message (a Heartbeat too)
+        restarts the deadline; Stop and Error end the run."""
         wait_start = _time.monotonic()
         self._since.compute_s += wait_start - self._mark
-        silence = wait_start + self.timeout_s
+        deadline = wait_start + timeout_s
         other = "solid" if self.role == "fluid" else "fluid"
         while True:
-            deadline = silence if hard_deadline is None else min(silence, hard_deadline)
             e = self._channel.receive(deadline - _time.monotonic())
-            if e is None and hard_deadline is not None and _time.monotonic() >= hard_deadline:
-                raise PeerError(f"Participant '{self.name}': no {what} from the coupler at "
-                                f"{self.endpoint} within connect_timeout = "
-                                f"{self.connect_timeout_s:g} s; did the coupler and the {other} "
-                                "start, with the same endpoint?")
             if e is None:
                 raise PeerError(f"Participant '{self.name}': no {what} from the coupler at "
-                                f"{self.endpoint} within {self.timeout_s:g} s; the coupler (or the "
+                                f"{self.endpoint} within {timeout_s:g} s; the coupler (or the "
                                 f"{other} behind it) is dead or hung")
             if e.protocol_version != PROTOCOL_VERSION:
                 raise CouplingError(f"Participant '{self.name}': the coupler speaks protocol "
                                     f"{e.protocol_version}, this library speaks {PROTOCOL_VERSION}")
             body = e.WhichOneof("body")
             if body == "heartbeat":
-                silence = _time.monotonic() + self.timeout_s  # alive: extend the deadline
+                deadline = _time.monotonic() + timeout_s  # alive: extend the deadline
                 continue
             if body == "stop":
                 raise PeerError(f"Participant '{self.name}': the coupler stopped the run: "

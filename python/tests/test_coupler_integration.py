@@ -31,7 +31,13 @@ enabled = false
 """
 
 
-def run_solid(options, received, finalize_delay_s=0.0):
+# Until Coupler::farewell() takes the Goodbyes in either order (see the expected failure below),
+# solids in these tests say Goodbye a little late, so that a loaded machine cannot make the
+# solid's Goodbye overtake the fluid's.
+GOODBYE_GRACE_S = 0.2
+
+
+def run_solid(options, received, finalize_delay_s=GOODBYE_GRACE_S):
     """Three particles moving at 1 m/s in x, four substeps per window."""
     p = Participant("py_solid", "solid", **options)
     with p:
@@ -77,9 +83,9 @@ class RealCouplerTest(unittest.TestCase):
     def tearDown(self):
         self._dir.__exit__(None, None, None)
 
-    def start(self, timeout=3.0):
+    def start(self, timeout=3.0, extra=""):
         with open(self.case, "w") as f:
-            f.write(CASE.format(timeout=timeout))
+            f.write(CASE.format(timeout=timeout).replace("[output]", extra + "\n[output]"))
         options = participant_options(self.case, self.run_dir)
         return CouplerProcess(self.case, self.run_dir), options
 
@@ -145,19 +151,57 @@ class RealCouplerTest(unittest.TestCase):
             solid = Worker(lambda: run_solid(options, []))
             solid.start()
             t0 = time.monotonic()
-            # The coupler names the hung fluid and stops the solid; a coupler that does not send
-            # heartbeats to a waiting solid may be beaten to it by the solid's own deadline, which
-            # then blames the fluid behind the coupler. Either way: a PeerError, no hang.
-            with self.assertRaisesRegex(PeerError, r"stopped the run: coupler: no InterfaceForces "
-                                                   r"from the fluid \(hung_fluid\) within 1|"
-                                                   r"no InterfaceForces from the coupler .* within "
-                                                   r"1 s; the coupler \(or the fluid behind it\)"):
-                solid.outcome()
-            self.assertLess(time.monotonic() - t0, 6.0)  # the deadline, not a hang
-            fluid.close()
-            context.term()
+            # The coupler heartbeats the waiting solid, names the hung fluid and stops the solid.
+            try:
+                with self.assertRaisesRegex(PeerError, r"stopped the run: coupler: no "
+                                                       r"InterfaceForces from the fluid "
+                                                       r"\(hung_fluid\) and no heartbeat within 1 s"):
+                    solid.outcome()
+                self.assertLess(time.monotonic() - t0, 6.0)  # the deadline, not a hang
+            finally:
+                fluid.close()
+                context.term()
             self.assertEqual(coupler.wait(), 2)
-            self.assertIn("no InterfaceForces from the fluid (hung_fluid) within 1", coupler.output())
+            self.assertIn("no InterfaceForces from the fluid (hung_fluid)", coupler.output())
+
+    def test_a_window_longer_than_the_timeout_completes_on_heartbeats(self):
+        coupler, options = self.start(timeout=0.6, extra="heartbeat_interval = 0.1\n")
+        with coupler:
+            def slow_fluid():
+                with Participant("slow_fluid", "fluid", **options) as p:
+                    p.initialize()
+                    while p.is_coupling_ongoing():
+                        if p.is_window_start():
+                            s = p.read_state()
+                        if p.window() == 1:
+                            time.sleep(0.1)  # 12 steps of 0.1 s: window 1 takes 1.2 s > 0.6 s
+                        p.advance(min(p.max_time_step_size(), p.window_size / 12))
+                        if p.is_window_complete():
+                            p.write_forces(s.ids, np.zeros(len(s)), np.zeros(len(s)))
+                    p.finalize()
+            fluid = Worker(slow_fluid)
+            solid = Worker(lambda: run_solid(options, []))
+            fluid.start()
+            solid.start()
+            fluid.outcome()
+            solid.outcome()
+            self.assertEqual(coupler.wait(), 0, coupler.output())
+
+    # Coupler::farewell() waits for the fluid's Goodbye first and refuses the solid's if it
+    # comes earlier ("unexpected Goodbye from the solid while waiting for Goodbye from the
+    # fluid"), so a run whose fluid finalizes late fails after its last window. Remove the
+    # decorator when the coupler takes the Goodbyes in either order.
+    @unittest.expectedFailure
+    def test_goodbyes_may_come_in_either_order(self):
+        coupler, options = self.start()
+        with coupler:
+            solid = Worker(lambda: run_solid(options, [], finalize_delay_s=0.0))
+            fluid = Worker(lambda: run_fluid(options, [], finalize_delay_s=0.3))
+            solid.start()
+            fluid.start()
+            solid.outcome()
+            fluid.outcome()
+            self.assertEqual(coupler.wait(), 0, coupler.output())
 
     def test_a_failing_fluid_stops_the_coupler_and_the_solid(self):
         coupler, options = self.start()

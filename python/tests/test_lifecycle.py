@@ -34,7 +34,7 @@ def state_envelope(window):
 
 class LifecycleTest(unittest.TestCase):
     def participant(self, fake, role="solid", timeout_s=2.0):
-        return Participant(f"test_{role}", role, fake.endpoint, "abc123", timeout_s)
+        return Participant(f"test_{role}", role, fake.endpoint, "abc123", timeout_s, timeout_s)
 
     def test_solid_runs_two_windows_and_says_goodbye(self):
         def script(fake):
@@ -171,7 +171,7 @@ class LifecycleTest(unittest.TestCase):
 
 class DeadlineAndRefusalTest(unittest.TestCase):
     def participant(self, fake, role="solid", timeout_s=0.3):
-        return Participant(f"test_{role}", role, fake.endpoint, "abc123", timeout_s)
+        return Participant(f"test_{role}", role, fake.endpoint, "abc123", timeout_s, timeout_s)
 
     def test_silent_coupler_is_named_after_the_deadline(self):
         with TempDir() as d, FakeCoupler(d, lambda fake: fake.recv()) as fake:
@@ -201,45 +201,48 @@ class DeadlineAndRefusalTest(unittest.TestCase):
             self.assertEqual(p.read_state().ids.tolist(), [7, 3, 11])
             p.close()
 
-    def test_it_sends_heartbeats_while_busy_and_nothing_after_goodbye(self):
+    def test_advance_sends_heartbeats_while_computing_and_none_after_goodbye(self):
         def script(fake):
             fake.recv()
             fake.welcome("fluid", windows=1, heartbeat_interval_s=0.05)
-            time.sleep(0.4)  # the fluid waits in read_state(): its thread keeps beating
+            # While the fluid waits in read_state() it sends nothing (the coupler is the one
+            # that owes it a message).
+            with self.assertRaisesRegex(AssertionError, "nothing received"):
+                fake.recv(0.2)
             fake.send("fluid", state_envelope(0))
             bodies = []
             while not bodies or bodies[-1] != "goodbye":
                 bodies.append(fake.recv()[1].WhichOneof("body"))
-            self.assertGreaterEqual(bodies.count("heartbeat"), 4, bodies)
+            # 10 steps of 30 ms with a 50 ms interval: a heartbeat every second step or so.
+            self.assertGreaterEqual(bodies.count("heartbeat"), 3, bodies)
             self.assertEqual(bodies[-2:], ["forces", "goodbye"], bodies)
             with self.assertRaisesRegex(AssertionError, "nothing received"):
-                fake.recv(0.3)  # silent after the Goodbye
+                fake.recv(0.2)  # silent after the Goodbye
 
         with TempDir() as d, FakeCoupler(d, script) as fake:
             p = self.participant(fake, "fluid", 2.0)
             p.initialize()
             self.assertEqual(p.heartbeat_interval_s, 0.05)
             s = p.read_state()
-            time.sleep(0.2)  # "computing": still beating
-            p.advance(p.max_time_step_size())
+            for _ in range(10):
+                time.sleep(0.03)  # "computing"
+                p.advance(p.window_size / 10)
+            self.assertTrue(p.is_window_complete())
             p.write_forces(s.ids, [0, 0, 0], [0, 0, 0])
             p.finalize()
 
-    def test_the_welcome_deadline_is_connect_timeout_even_with_heartbeats(self):
-        def script(fake):
-            fake.recv()
-            for _ in range(8):  # alive, but the other participant never comes
-                fake.heartbeat("solid")
-                time.sleep(0.1)
-
-        with TempDir() as d, FakeCoupler(d, script) as fake:
-            p = Participant("test_solid", "solid", fake.endpoint, "abc123", timeout_s=0.3,
+    def test_the_welcome_deadline_is_connect_timeout(self):
+        with TempDir() as d, FakeCoupler(d, lambda fake: fake.recv()) as fake:
+            # The other participant may take long to start: the Welcome gets connect_timeout_s,
+            # not the (shorter) silence deadline of the exchanges.
+            p = Participant("test_solid", "solid", fake.endpoint, "abc123", timeout_s=0.1,
                             connect_timeout_s=0.5)
             t0 = time.monotonic()
             with self.assertRaisesRegex(PeerError, r"no Welcome from the coupler at .* within "
-                                                   r"connect_timeout = 0.5 s; did the coupler and "
-                                                   "the fluid start"):
+                                                   r"0.5 s; the coupler \(or the fluid behind "
+                                                   r"it\) is dead or hung"):
                 p.initialize()
+            self.assertGreater(time.monotonic() - t0, 0.45)
             self.assertLess(time.monotonic() - t0, 1.5)
             p.close()
 
