@@ -27,7 +27,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("case")
     ap.add_argument("--out", required=True, help="run directory shared with the coupler")
-    ap.add_argument("--pressure", type=float, required=True, help="Pa (uniform profile)")
+    ap.add_argument("--pressure", type=float, default=0.0, help="Pa (uniform profile)")
     ap.add_argument("--ramp", type=float, default=0.02, help="s to reach the full load")
     ap.add_argument("--below", type=float, default=math.inf, help="load only discs below this y")
     ap.add_argument("--profile", choices=("uniform", "hydrostatic"), default="uniform")

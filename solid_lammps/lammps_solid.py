@@ -35,13 +35,16 @@ log = logging.getLogger("lammps_solid")
 
 
 class SolidWriter:
-    """DIR/solid_lammps.h5: /series (one row per window, flushed) and /frames/NNNNNN."""
+    """DIR/solid_lammps.h5: /series (one row per window, flushed) and /frames/NNNNNN, with
+    DIR/solid_lammps.xmf beside it (rewritten after every frame) so ParaView opens the frames."""
 
     COLUMNS = ("time", "tip_dx", "tip_dy", "fluid_fx", "fluid_fy", "kinetic_energy")
 
     def __init__(self, path: str, lattice, enabled: bool):
         import h5py
         self.enabled = enabled
+        self.path = path
+        self.times = []
         self.file = h5py.File(path, "w")
         g = self.file.create_group("series")
         for c in self.COLUMNS:
@@ -68,8 +71,33 @@ class SolidWriter:
         g.attrs["time"] = t
         for name, a in (("x", x), ("y", y), ("vx", vx), ("vy", vy)):
             g.create_dataset(name, data=a)
+        g.create_dataset("position", data=np.column_stack([x, y, np.zeros_like(x)]))
+        g.create_dataset("velocity", data=np.column_stack([vx, vy, np.zeros_like(vx)]))
         self.frames += 1
+        self.times.append(t)
         self.file.flush()
+        self._write_xdmf(len(x))
+
+    def _write_xdmf(self, n: int) -> None:
+        h5 = os.path.basename(self.path)
+        grids = []
+        for k, t in enumerate(self.times):
+            f = f"{h5}:/frames/{k:06d}"
+            grids.append(
+                f'<Grid Name="frame{k}" GridType="Uniform"><Time Value="{t!r}"/>'
+                f'<Topology TopologyType="Polyvertex" NumberOfElements="{n}"/>'
+                f'<Geometry GeometryType="XYZ"><DataItem Dimensions="{n} 3" NumberType="Float" '
+                f'Precision="8" Format="HDF">{f}/position</DataItem></Geometry>'
+                f'<Attribute Name="velocity" AttributeType="Vector" Center="Node"><DataItem '
+                f'Dimensions="{n} 3" NumberType="Float" Precision="8" Format="HDF">{f}/velocity'
+                '</DataItem></Attribute></Grid>')
+        text = ('<?xml version="1.0"?>\n<Xdmf Version="2.0"><Domain><Grid Name="solid_lammps" '
+                'GridType="Collection" CollectionType="Temporal">\n' + "\n".join(grids) +
+                "\n</Grid></Domain></Xdmf>\n")
+        tmp = self.path[:-3] + ".xmf.tmp"
+        with open(tmp, "w") as f:
+            f.write(text)
+        os.replace(tmp, self.path[:-3] + ".xmf")
 
     def close(self) -> None:
         self.file.close()
