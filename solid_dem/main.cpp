@@ -1,0 +1,44 @@
+// solid_dem: the bonded DEM solid, standalone. Thin over solid_dem_lib.
+//   solid_dem CASE.toml [--out DIR] [--threads N] [--log-level info]
+//   solid_dem --config-reference
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+
+#include "common/Error.hpp"
+#include "common/Log.hpp"
+#include "common/config/CaseFile.hpp"
+#include "solid_dem/config/SolidConfig.hpp"
+#include "solid_dem/solver/StandaloneRun.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"solid_dem: bonded DEM solid (Wu, Yang & Wright §2)"};
+  std::string casePath, outDir, level = "info";
+  int threads = 0;
+  bool reference = false;
+  app.add_option("case", casePath, "Case file (TOML)");
+  app.add_option("--out", outDir, "Run directory (overrides [output] directory)");
+  app.add_option("--threads", threads, "OpenMP threads (0: default)")->check(CLI::NonNegativeNumber);
+  app.add_option("--log-level", level, "trace, debug, info, warn, error");
+  app.add_flag("--config-reference", reference, "Print the Markdown reference of the case keys");
+  CLI11_PARSE(app, argc, argv);
+  if (reference) {
+    std::cout << sphdem::solid::configReference();
+    return 0;
+  }
+  try {
+    sphdem::setupLogging("solid_dem", level);
+    if (casePath.empty()) throw sphdem::UserError("solid_dem: no case file given (see --help)");
+    sphdem::config::CaseFile file(casePath);
+    const auto c = sphdem::solid::loadSolidCase(file);
+    sphdem::solid::runStandalone(c, {outDir, threads});
+  } catch (const sphdem::UserError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+  return 0;
+}
