@@ -44,7 +44,6 @@ if(SPHDEM_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
-    add_subdirectory(python)  # the Python participant and its tests
-  endif()
 endif()
+# The Python participant: its protocol code generated at build time, and (with tests) its tests.
+add_subdirectory(python)

@@ -9,4 +9,5 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   build-essential cmake ninja-build pkg-config \
   libeigen3-dev libzmq3-dev cppzmq-dev protobuf-compiler libprotobuf-dev \
   libhdf5-dev libgtest-dev libgmock-dev libtomlplusplus-dev libcli11-dev libspdlog-dev libfmt-dev \
-  python3 python3-numpy python3-h5py python3-matplotlib python3-zmq python3-protobuf
+  python3 python3-numpy python3-h5py python3-matplotlib python3-zmq python3-protobuf \
+  lammps python3-lammps

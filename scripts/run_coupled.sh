@@ -27,6 +27,10 @@ while [ $# -gt 0 ]; do
     *) echo "run_coupled: unknown option '$1'" >&2; usage ;;
   esac
 done
+# [coupling] solid_program picks the solid: solid_dem, or LAMMPS through the Python participant.
+solid_program=$(/usr/bin/python3 -c 'import sys, tomllib
+print(tomllib.load(open(sys.argv[1], "rb")).get("coupling", {}).get("solid_program", "solid_dem"))' \
+  "$case_file") || { echo "run_coupled: cannot read [coupling] of '$case_file'" >&2; exit 2; }
 for p in coupler/coupler fluid_sph/fluid_sph solid_dem/solid_dem; do
   [ -x "$build/$p" ] || { echo "run_coupled: $build/$p not built (run scripts/build.sh)" >&2; exit 2; }
 done
@@ -51,7 +55,12 @@ trap 'echo "run_coupled: interrupted, stopping all" >&2; stop_all; exit 130' INT
 t0=$(date +%s%N)
 start coupler "$build/coupler/coupler" "$case_file" --out "$out" "${extra[@]}"
 start fluid "$build/fluid_sph/fluid_sph" "$case_file" --coupled --out "$out" --threads "$threads" "${extra[@]}"
-start solid "$build/solid_dem/solid_dem" "$case_file" --coupled --out "$out" --threads "$threads" "${extra[@]}"
+if [ "$solid_program" = lammps ]; then
+  start solid env SPHDEM_PROTO_PYTHON="$build/python/generated" /usr/bin/python3 \
+    "$root/solid_lammps/lammps_solid.py" "$case_file" --coupled --out "$out" --threads "$threads"
+else
+  start solid "$build/solid_dem/solid_dem" "$case_file" --coupled --out "$out" --threads "$threads" "${extra[@]}"
+fi
 echo "run_coupled: coupler ${pid_of[coupler]}, fluid ${pid_of[fluid]}, solid ${pid_of[solid]}; logs in $out/"
 tail -n +1 -F "$out/coupler.out" 2>/dev/null &
 tail_pid=$!

@@ -83,7 +83,7 @@ void CaseFile::parse(const std::string& section, const Schema& schema, bool must
 }
 
 std::string hashText(const std::string& text) {
-  unsigned long long h = 1469598103934665603ULL;
+  unsigned long long h = 14695981039346656037ULL;  // FNV-1a 64 offset basis
   for (unsigned char c : text) {
     h ^= c;
     h *= 1099511628211ULL;

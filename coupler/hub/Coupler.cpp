@@ -210,15 +210,30 @@ void Coupler::runWindow(std::uint64_t n) {
 }
 
 void Coupler::farewell() {
-  bool fluidDone = false, solidDone = false;
-  while (!(fluidDone && solidDone)) {
-    v1::Envelope e;
-    const std::string who = !fluidDone ? "fluid" : "solid";
-    receiveFrom(who, v1::Envelope::kGoodbye, "Goodbye", &e, /*heartbeatOther=*/false);
-    (who == "fluid" ? fluidDone : solidDone) = true;
+  // Both Goodbyes, in either order; heartbeats are ignored, anything else is an error.
+  bool done[2] = {false, false};  // fluid, solid
+  const auto timeout = std::chrono::milliseconds(
+      static_cast<long long>(std::llround(options_.timeoutSeconds * 1000.0)));
+  auto deadline = Clock::now() + timeout;
+  while (!(done[0] && done[1])) {
+    auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+    auto r = channel_->receive(std::max(left, std::chrono::milliseconds(0)));
+    if (!r)
+      throw PeerError(std::string("coupler: no Goodbye from the ") +
+                      (!done[0] ? "fluid (" + fluidName_ + ")" : "solid (" + solidName_ + ")") +
+                      " within " + formatSeconds(options_.timeoutSeconds) + " s after the last window");
+    const auto& e = r->envelope;
+    if (e.body_case() == v1::Envelope::kHeartbeat) continue;
+    if (e.body_case() == v1::Envelope::kError)
+      throw PeerError("coupler: the " + r->from + " (" + e.error().participant() +
+                      ") failed: " + e.error().reason());
+    if (e.body_case() != v1::Envelope::kGoodbye || (r->from != "fluid" && r->from != "solid"))
+      throw CouplingError("coupler: expected Goodbye after the last window, got " + bodyName(e) +
+                          " from the " + r->from);
+    done[r->from == "fluid" ? 0 : 1] = true;
     if (record_) {
-      record_->setAttribute(who + "_compute_s", e.goodbye().compute_s());
-      record_->setAttribute(who + "_wait_s", e.goodbye().wait_s());
+      record_->setAttribute(r->from + "_compute_s", e.goodbye().compute_s());
+      record_->setAttribute(r->from + "_wait_s", e.goodbye().wait_s());
     }
   }
 }

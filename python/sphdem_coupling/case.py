@@ -15,11 +15,8 @@ from typing import Any, Mapping
 
 from .errors import CaseError
 
-# The offset basis hashText() uses: 1469598103934665603 = 0x14650fb0739d0383. Published FNV-1a 64
-# starts from 14695981039346656037 = 0xcbf29ce484222325; the C++ constant lacks its last digit.
-# The wire contract is what the coupler computes, so this follows it; if CaseFile.cpp is
-# corrected, change this constant in the same commit (test_case.py pins both).
-_FNV_OFFSET = 1469598103934665603
+# FNV-1a 64, as common/config/CaseFile.cpp hashText(): offset basis 14695981039346656037.
+_FNV_OFFSET = 0xCBF29CE484222325
 _FNV_PRIME = 0x100000001B3
 _MASK = 0xFFFFFFFFFFFFFFFF
 

@@ -187,11 +187,7 @@ class RealCouplerTest(unittest.TestCase):
             solid.outcome()
             self.assertEqual(coupler.wait(), 0, coupler.output())
 
-    # Coupler::farewell() waits for the fluid's Goodbye first and refuses the solid's if it
-    # comes earlier ("unexpected Goodbye from the solid while waiting for Goodbye from the
-    # fluid"), so a run whose fluid finalizes late fails after its last window. Remove the
-    # decorator when the coupler takes the Goodbyes in either order.
-    @unittest.expectedFailure
+    # The coupler takes the two Goodbyes in either order.
     def test_goodbyes_may_come_in_either_order(self):
         coupler, options = self.start()
         with coupler:
