@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Throughput of solid_dem on a large bonded plate (default 0.5 m x 0.22 m of r = 0.5 mm discs:
+# 127 k particles, 380 k bonds), a fixed number of steps on 1 and 2 threads. Prints
+# particle-steps/s and bond-updates/s and a displacement checksum per thread count.
+#   scripts/bench_solid.sh [--steps 200] [--threads 1,2] [...]   (BUILD_DIR defaults to build)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD_DIR=${BUILD_DIR:-build}
+exe="$BUILD_DIR/solid_dem/bench_solid"
+[ -x "$exe" ] || { echo "bench_solid: $exe not found; build first (scripts/build.sh)" >&2; exit 2; }
+grep -m1 "model name" /proc/cpuinfo || true
+echo "cores: $(nproc)"
+OMP_PROC_BIND=${OMP_PROC_BIND:-false} exec "$exe" "$@"

@@ -1,0 +1,150 @@
+#include "solid_dem/coupled/CoupledRun.hpp"
+
+#include <omp.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <fstream>
+#include <memory>
+
+#include "CaseParticipant.hpp"
+#include "common/Error.hpp"
+#include "common/Progress.hpp"
+#include "common/output/Schedule.hpp"
+
+namespace sphdem::solid {
+namespace {
+
+/// Broken bonds and what the fluid did, once per sample interval.
+struct Series {
+  std::vector<double> t, brokenBonds, interfaceSize, forceX, forceY, outsideWalls;
+  void write(const std::string& path) const {
+    std::ofstream o(path);
+    if (!o) throw IoError(path + ": cannot be written");
+    o.precision(10);
+    auto list = [&](const char* name, const std::vector<double>& v, bool last = false) {
+      o << "  \"" << name << "\": [";
+      for (std::size_t i = 0; i < v.size(); ++i) o << (i ? ", " : "") << v[i];
+      o << "]" << (last ? "\n" : ",\n");
+    };
+    o << "{\n";
+    list("t", t);
+    list("broken_bonds", brokenBonds);
+    list("interface_particles", interfaceSize);
+    list("fluid_force_x", forceX);
+    list("fluid_force_y", forceY);
+    list("particles_outside_walls", outsideWalls, true);
+    o << "}\n";
+  }
+};
+
+/// Particles on the far side of a wall from where they started (a wall was crossed).
+int particlesOutsideWalls(const Solver& s) {
+  const auto& p = s.particles();
+  int count = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (const Wall& w : s.walls()) {
+      const double ex = w.bx - w.ax, ey = w.by - w.ay;
+      const double len2 = ex * ex + ey * ey;
+      auto side = [&](double x, double y) { return ex * (y - w.ay) - ey * (x - w.ax); };
+      const double x = p.x0[i] + p.ux[i], y = p.y0[i] + p.uy[i];
+      // Only the wall's own span counts (a particle past its end has not crossed it).
+      const double along = ((x - w.ax) * ex + (y - w.ay) * ey) / len2;
+      if (along < 0 || along > 1) continue;
+      if (side(x, y) * side(p.x0[i], p.y0[i]) < 0) {
+        ++count;
+        break;
+      }
+    }
+  }
+  return count;
+}
+
+}  // namespace
+
+RunSummary runCoupled(const SolidCase& c, const config::CaseFile& file,
+                      const RunOptions& options) {
+  if (options.threads > 0) omp_set_num_threads(options.threads);
+  const std::string dir = config::prepareRunDirectory(c.output, c.caseSettings, options.outDir);
+  Solver solver(c.solid, c.caseSettings.gravity, c.path);
+  spdlog::info("solid (coupled): {} particles, {} bonds, stable dt = {:.4g} s", solver.particles().size(),
+               solver.bonds().size(), solver.stableTimeStep());
+
+  coupling::Participant participant(
+      coupling::participantOptions(file, coupling::Role::Solid, "solid_dem", dir));
+  std::unique_ptr<SolidWriter> writer;
+  if (c.output.enabled)
+    writer = std::make_unique<SolidWriter>(dir + "/solid.h5", solver, c.caseSettings.name);
+  output::PeriodicSchedule frames(c.output.frameInterval), samples(c.output.frameInterval / 5);
+  Progress progress("solid", c.caseSettings.endTime);
+  RunSummary r;
+  r.caseName = c.caseSettings.name;
+  r.threads = omp_get_max_threads();
+  r.massScale = c.solid.massScale;
+  r.stopReason = "coupling_end";
+  Series series;
+  InterfaceParticles view;
+  coupling::InterfaceState state;
+  coupling::InterfaceForces forces;
+  try {
+    participant.initialize();
+    while (participant.isCouplingOngoing()) {
+      if (writer && frames.due(solver.time())) writer->write(solver);
+      if (participant.isWindowStart()) {
+        // 1. The interface particles at t_n (the set changes when bonds break).
+        solver.interfaceParticles(view);
+        state.ids = view.ids;
+        state.x = view.x;
+        state.y = view.y;
+        state.vx = view.vx;
+        state.vy = view.vy;
+        state.radius = view.radius;
+        participant.writeState(state);
+        // 4. The fluid's window-averaged forces, held over the window.
+        forces = participant.readForces();
+        solver.setExternalForces(forces.ids, forces.fx, forces.fy);
+      }
+      if (samples.due(solver.time())) {
+        double fx = 0, fy = 0;
+        for (std::size_t k = 0; k < forces.size(); ++k) fx += forces.fx[k], fy += forces.fy[k];
+        series.t.push_back(solver.time());
+        series.brokenBonds.push_back(static_cast<double>(solver.brokenBonds()));
+        series.interfaceSize.push_back(static_cast<double>(view.ids.size()));
+        series.forceX.push_back(fx);
+        series.forceY.push_back(fy);
+        series.outsideWalls.push_back(particlesOutsideWalls(solver));
+      }
+      const double dt = std::min(participant.maxTimeStepSize(), solver.stableTimeStep());
+      solver.step(dt);
+      participant.advance(dt);
+      if (solver.steps() % 1000 == 0) {
+        const auto& p = solver.particles();
+        for (std::size_t i = 0; i < p.size(); ++i)
+          if (!std::isfinite(p.ux[i]) || !std::isfinite(p.uy[i]))
+            throw NumericalError("solid: particle " + std::to_string(p.id[i]) +
+                                 " has a non-finite displacement at step " +
+                                 std::to_string(solver.steps()) + " (t = " +
+                                 std::to_string(solver.time()) + " s)");
+      }
+      progress.update(solver.time(), solver.steps());
+    }
+    participant.finalize();
+  } catch (const std::exception& e) {
+    participant.reportError(e.what());
+    if (writer) writer->write(solver);  // the last state, for inspection
+    throw;
+  }
+  if (writer && writer->lastTime() != solver.time()) writer->write(solver);
+  r.unbalancedRatio = solver.unbalancedForceRatio();
+  r.wallSeconds = progress.elapsed();
+  writeResultJson(dir + "/result.json", solver, r);
+  series.write(dir + "/solid_series.json");
+  const auto timing = participant.timing();
+  spdlog::info("solid (coupled): t = {:.4g} s after {} steps, {:.1f} s wall ({:.1f} s computing, "
+               "{:.1f} s waiting); {} broken bonds; run directory {}",
+               solver.time(), solver.steps(), r.wallSeconds, timing.computeSeconds,
+               timing.waitSeconds, solver.brokenBonds(), dir);
+  return r;
+}
+
+}  // namespace sphdem::solid
