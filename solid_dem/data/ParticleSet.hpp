@@ -22,6 +22,7 @@ struct ParticleSet {
   std::vector<std::int32_t> body;  ///< index of the [[solid.bodies]] entry it was made from
   std::vector<double> x0, y0;      ///< reference position [m]
   std::vector<double> ux, uy;      ///< displacement from the reference [m]
+  std::vector<double> uxLo, uyLo;  ///< round-off carried by the compensated update of ux, uy
   std::vector<double> vx, vy;      ///< velocity at t - dt/2 (leapfrog) [m/s]
   std::vector<double> omega;       ///< angular velocity at t - dt/2 [rad/s]
   std::vector<double> theta;       ///< rotation [rad]
@@ -45,7 +46,7 @@ struct ParticleSet {
     body.push_back(bodyIndex);
     x0.push_back(px);
     y0.push_back(py);
-    for (auto* v : {&ux, &uy, &vx, &vy, &omega, &theta, &fx, &fy, &torque, &extFx, &extFy,
+    for (auto* v : {&ux, &uy, &uxLo, &uyLo, &vx, &vy, &omega, &theta, &fx, &fy, &torque, &extFx, &extFy,
                     &loadFx, &loadFy, &mass, &invMass, &inertia, &invInertia, &presVx, &presVy})
       v->push_back(0.0);
     radius.push_back(r);

@@ -506,8 +506,15 @@ void Solver::integrate(double dt) {
       if (f & kPrescribedVy) p_.vy[i] = p_.presVy[i];
       if (f & kFixedRotation) p_.omega[i] = 0.0;
     }
-    p_.ux[i] += p_.vx[i] * dt;  // Eq. 16
-    p_.uy[i] += p_.vy[i] * dt;
+    // Eq. 16, with compensated (Kahan) summation: near equilibrium the increments are far
+    // below the displacement's last bit, and plain rounding would random-walk the positions
+    // by more than K_n can tolerate at an unbalanced-force ratio of 1e-7.
+    const double incX = p_.vx[i] * dt - p_.uxLo[i], sumX = p_.ux[i] + incX;
+    p_.uxLo[i] = (sumX - p_.ux[i]) - incX;
+    p_.ux[i] = sumX;
+    const double incY = p_.vy[i] * dt - p_.uyLo[i], sumY = p_.uy[i] + incY;
+    p_.uyLo[i] = (sumY - p_.uy[i]) - incY;
+    p_.uy[i] = sumY;
     p_.theta[i] += p_.omega[i] * dt;
     const double mx = p_.ux[i] - uxBuild_[i], my = p_.uy[i] - uyBuild_[i];
     maxMove = std::max(maxMove, mx * mx + my * my);
