@@ -259,6 +259,13 @@ void Solver::step(double dt) {
   assert(dt > 0);
   if (rebuildNeeded_) rebuildContacts();  // contact candidates, common/CellGrid
   applyLoads();                           // boundary forces at t, ramped
+  const auto threads = static_cast<std::size_t>(omp_get_max_threads());
+  if (threadBreaks_.size() < threads) {  // the thread count was raised after construction
+    threadBreaks_.resize(threads);
+    threadMaxMove_.resize(threads);
+  }
+  std::fill(threadBreaks_.begin(), threadBreaks_.end(), 0);
+  std::fill(threadMaxMove_.begin(), threadMaxMove_.end(), 0.0);
   const double dtPrev = prevDt_;          // the increment x(t − Δt) → x(t) of Eqs. 3–5
 #pragma omp parallel if (p_.size() >= kParallelThreshold)
   {
