@@ -134,3 +134,13 @@ TEST(SolidConfig, ReferenceListsEveryKey) {
                           "at_first_break", "ramp_time", "velocity", "end_time", "frame_interval"})
     EXPECT_NE(ref.find(key), std::string::npos) << key;
 }
+
+TEST(SolidConfig, VelocityOptionsOnlyForVelocityBoundaries) {
+  std::string t = kCase + kMaterial + kBody +
+                  "[[solid.boundaries]]\nname = \"f\"\nkind = \"force\"\nregion = \"nearest\"\n"
+                  "components = \"y\"\n";
+  expectHas(errorOf(t), {"'f'", "components / fix_rotation", "kind = \"velocity\"", "\"force\""});
+  std::string bad = kCase + kMaterial + kBody +
+                    "[[solid.boundaries]]\nkind = \"velocity\"\ncomponents = \"z\"\n";
+  expectHas(errorOf(bad), {"components", "\"z\"", "\"xy\""});
+}
