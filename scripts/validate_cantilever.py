@@ -216,6 +216,27 @@ def main():
         deflection_target_met=ok_defl,
         failure_target_met=ok_fail,
         run_wall_s={k: v["wall_s"] for k, v in results.items()},
+        notes=[
+            "Beam: 7 rows of r = 0.5 mm discs (201/200 per row, 1404 discs, 3797 bonds), the "
+            "first disc of every row clamped, load on the bottom-right disc (centre L - r, r).",
+            "euler_bernoulli_m uses L = 0.201 m and h = 7 sqrt(3) r = 6.062 mm, the height of "
+            "the continuum the packing represents (each disc stands for a 2r x sqrt(3) r cell, "
+            "the area behind Eq. 17); euler_bernoulli_nominal_m uses Table 1's h = 6.196 mm "
+            "(2r + 6 sqrt(3) r, the discs' outer edges), against which the packed beam is 7.3 % "
+            "softer (I ratio (6.062/6.196)^3 = 0.937).",
+            "Taking the lever arm as L - r (load on a disc centre) instead of L would lower the "
+            "beam-theory values by 0.75 %.",
+            "Equilibrium stop: unbalanced-force ratio 1e-6 (sum of |F| over free discs / sum of "
+            "|applied + body force|); the double-precision floor of this lattice is ~6e-7, so "
+            "the paper's 1e-7 is not reachable; the deflection is converged to ~1e-6.",
+            "Failure run: masses x 200 (density scaling, quasi-static), no damping, tip velocity "
+            "0.02 m/s in y only (x and rotation free) ramped in over 0.2 s; the reaction is the "
+            "force that imposes the tip's y velocity at the step before the first break.",
+            "Failure load: Eq. 24 gives the bond strength for tension at 30 degrees to the bonds;"
+            " in this beam the horizontal bonds lie along sigma11 and reach f_n^crit at "
+            "sigma11 = (3 - nu)/4 sigma_ult = 0.6675 sigma_ult, hence the low failure load; "
+            "failure_load_lattice_estimate_N is that prediction.",
+        ],
         wall_s=time.time() - t_start,
     )
     if not args.skip_plot:
