@@ -5,8 +5,10 @@ add_library(solid_dem_lib
   geometry/HexPacking.cpp
   solver/Solver.cpp
   solver/StandaloneRun.cpp
-  output/SolidWriter.cpp)
-target_link_libraries(solid_dem_lib PUBLIC sphdem_common OpenMP::OpenMP_CXX spdlog::spdlog)
+  output/SolidWriter.cpp
+  coupled/CoupledRun.cpp)
+target_link_libraries(solid_dem_lib PUBLIC sphdem_common sphdem_case_participant OpenMP::OpenMP_CXX
+                      spdlog::spdlog)
 
 add_executable(solid_dem main.cpp)
 target_link_libraries(solid_dem PRIVATE solid_dem_lib CLI11::CLI11)

@@ -1,5 +1,5 @@
 // solid_dem: the bonded DEM solid, standalone. Thin over solid_dem_lib.
-//   solid_dem CASE.toml [--out DIR] [--threads N] [--log-level info]
+//   solid_dem CASE.toml [--out DIR] [--threads N] [--log-level info] [--coupled]
 //   solid_dem --config-reference
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
@@ -10,18 +10,21 @@
 #include "common/Log.hpp"
 #include "common/config/CaseFile.hpp"
 #include "solid_dem/config/SolidConfig.hpp"
+#include "solid_dem/coupled/CoupledRun.hpp"
 #include "solid_dem/solver/StandaloneRun.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"solid_dem: bonded DEM solid (Wu, Yang & Wright §2)"};
   std::string casePath, outDir, level = "info";
   int threads = 0;
-  bool reference = false;
+  bool reference = false, coupled = false;
   app.add_option("case", casePath, "Case file (TOML)");
   app.add_option("--out", outDir, "Run directory (overrides [output] directory)");
   app.add_option("--threads", threads, "OpenMP threads (0: default)")->check(CLI::NonNegativeNumber);
   app.add_option("--log-level", level, "trace, debug, info, warn, error");
   app.add_flag("--config-reference", reference, "Print the Markdown reference of the case keys");
+  app.add_flag("--coupled", coupled,
+               "Run as the solid participant of a coupled run ([coupling] names the coupler)");
   CLI11_PARSE(app, argc, argv);
   if (reference) {
     std::cout << sphdem::solid::configReference();
@@ -32,7 +35,10 @@ int main(int argc, char** argv) {
     if (casePath.empty()) throw sphdem::UserError("solid_dem: no case file given (see --help)");
     sphdem::config::CaseFile file(casePath);
     const auto c = sphdem::solid::loadSolidCase(file);
-    sphdem::solid::runStandalone(c, {outDir, threads});
+    if (coupled)
+      sphdem::solid::runCoupled(c, file, {outDir, threads});
+    else
+      sphdem::solid::runStandalone(c, {outDir, threads});
   } catch (const sphdem::UserError& e) {
     spdlog::error("{}", e.what());
     return 2;

@@ -50,6 +50,9 @@ void declareBody(Schema& s, BodyConfig& b) {
   s.vec2("size", b.size).unit("m").required().doc("Width and height of the rectangle");
   s.real("radius", b.radius).unit("m").positive().required().doc("Particle radius r (= bond R̄)");
   s.boolean("bonded", b.bonded).doc("Bond touching particles of this body (parallel bonds)");
+  s.choice("row_direction", b.rowDirection, {"x", "y"})
+      .doc("Direction of the rows of touching discs; a slender body bends as a beam of its "
+           "thickness only with rows along its length (y for a vertical gate)");
 }
 
 void declareBoundary(Schema& s, BoundaryConfig& b) {

@@ -40,6 +40,7 @@ struct BodyConfig {
   std::array<double, 2> size{0, 0};
   double radius = 0;
   bool bonded = true;
+  std::string rowDirection = "x";  ///< x: rows of touching discs along x; y: along y
 };
 
 struct BoundaryConfig {

@@ -73,8 +73,14 @@ void Solver::buildBodies(const SolidConfig& c) {
   for (std::size_t k = 0; k < c.bodies.size(); ++k) {
     const auto& body = c.bodies[k];
     const double r = body.radius;
-    for (const auto& pt : HexPacking::rectangle(body.origin, body.size, r)) {
-      p_.add(pt.x, pt.y, r, static_cast<std::int32_t>(k));
+    // Rows along y: pack the transposed rectangle and transpose back.
+    const bool alongY = body.rowDirection == "y";
+    const auto points =
+        alongY ? HexPacking::rectangle({body.origin[1], body.origin[0]},
+                                       {body.size[1], body.size[0]}, r)
+               : HexPacking::rectangle(body.origin, body.size, r);
+    for (const auto& pt : points) {
+      p_.add(alongY ? pt.y : pt.x, alongY ? pt.x : pt.y, r, static_cast<std::int32_t>(k));
       const std::size_t i = p_.size() - 1;
       p_.mass[i] = c.density * kPi * r * r * c.thickness * c.massScale;
       p_.inertia[i] = 0.5 * p_.mass[i] * r * r;  // disc
