@@ -12,8 +12,9 @@ grep -m1 "model name" /proc/cpuinfo || true
 echo "cores: $(nproc)"
 # Two threads on two cores only scale if nothing else runs: a descheduled OpenMP thread stalls
 # every barrier of the step. Say so when the machine is busy.
-busy=$(awk '{print $4}' /proc/loadavg | cut -d/ -f1)
-if [ "${busy:-1}" -gt 1 ]; then
-  echo "warning: $((busy - 1)) other runnable process(es): multi-thread timings will be low" >&2
+load=$(cut -d' ' -f1 /proc/loadavg)
+if awk -v l="$load" 'BEGIN { exit !(l > 0.5) }'; then
+  echo "warning: load average $load before the run: other processes compete for the cores, so" \
+       "multi-thread timings will be low" >&2
 fi
 OMP_PROC_BIND=${OMP_PROC_BIND:-false} exec "$exe" "$@"
