@@ -43,13 +43,21 @@ void declare(config::Schema& s, FluidParams& p) {
       "c_s / v_max (Eq. 47 takes 10)");
   s.real("reference_velocity", p.referenceVelocity).unit("m/s").nonNegative().doc(
       "v_max for the sound speed; 0 means √(2 g H) with H the initial fluid depth");
+  s.real("artificial_viscosity", p.artificialViscosity).min(0.0).max(1.0).doc(
+      "α of Monaghan's artificial viscosity (Eq. 49, β = 0) added to Eq. (50); 0: off (paper)");
   s.boolean("anti_clump", p.antiClump).doc("Anti-clump term (Eqs. 51-52)");
   s.integer("anti_clump_exponent", p.antiClumpExponent).min(1).max(12).doc(
       "Exponent n of (W_ij/W(Δp))^n in Eq. (52)");
   s.real("xsph_epsilon", p.xsphEpsilon).min(0.0).max(1.0).doc(
       "XSPH factor ε (Eq. 53); 0 switches XSPH off");
-  s.real("boundary_mass_factor", p.boundaryMassFactor).positive().doc(
-      "Mass of a boundary/structure particle as a multiple of ρ0 Δp²");
+  s.choice("boundary_pressure", p.boundaryPressure, {"fixed", "extrapolated"}).doc(
+      "Wall/structure particle pressure: extrapolated from the fluid with the hydrostatic "
+      "correction (Adami et al. 2012), or fixed at the EOS value at rho0, P = 0 (paper §3.5)");
+  s.real("boundary_mass_factor", p.boundaryMassFactor).nonNegative().doc(
+      "Mass of a wall/structure particle as a multiple of ρ0 Δp² (1: Eq. 55 with the fluid "
+      "spacing, as the paper's denser walls); 0 means automatic: the mass "
+      "that makes the kernel-gradient sum of a fluid particle resting on a flat two-layer wall "
+      "vanish (about 0.28 for Wendland at h = 1.25 Δp; 0.25 would be the wall's own volume)");
   s.real("time_step", p.timeStep).unit("s").nonNegative().doc(
       "Fixed time step (paper: 4e-6); 0 means adaptive (CFL, viscous and force conditions)");
   s.real("cfl_factor", p.cflFactor).positive().max(1.0).doc(

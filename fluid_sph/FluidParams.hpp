@@ -37,10 +37,12 @@ struct FluidParams {
   double gamma = 7.0;
   double soundSpeedFactor = 10.0;  // c_s / v_max (Eq. 47)
   double referenceVelocity = 0.0;  // v_max; 0: √(2 g H), H the fluid depth
+  double artificialViscosity = 0.0;  // α of Eq. (49); 0: laminar viscosity only (paper)
   bool antiClump = true;
   int antiClumpExponent = 4;
   double xsphEpsilon = 0.5;
-  double boundaryMassFactor = 1.0;  // boundary/structure particle mass = factor · ρ0 Δp²
+  std::string boundaryPressure = "fixed";  // "fixed" (P = 0) | "extrapolated"
+  double boundaryMassFactor = 1.0;  // wall/structure particle mass = factor · ρ0 Δp²; 0: auto
   // Time step.
   double timeStep = 0.0;  // fixed dt; 0: adaptive
   double cflFactor = 0.25;

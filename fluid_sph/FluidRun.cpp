@@ -121,9 +121,14 @@ RunResult runCase(const std::string& path, const RunOptions& options) {
   };
   observe();
   const auto loopStart = std::chrono::steady_clock::now();
+  const double dt0 = solver.stableTimeStep();
   while (solver.time() < cs.endTime * (1.0 - 1e-12)) {
     const double dt = std::min(solver.stableTimeStep(), cs.endTime - solver.time());
     dtMin = std::min(dtMin, dt), dtMax = std::max(dtMax, dt);
+    if (dt < 1e-3 * dt0 && cs.endTime - solver.time() > 1e-3 * dt0)
+      throw NumericalError("time step collapsed to " + std::to_string(dt) + " s at t = " +
+                           std::to_string(solver.time()) + " s (step " +
+                           std::to_string(solver.stepCount()) + "): the run became unstable");
     solver.step(dt);
     observe();
     progress.update(solver.time(), solver.stepCount());

@@ -22,6 +22,26 @@ double soundSpeedOf(const FluidParams& p, const GeometryInfo& g, double gravity)
 
 }  // namespace
 
+double autoWallMassFactor(const Kernel& kernel, double dp) {
+  // y-components of Σ V ∇W at the particle (0, dp/2): fluid lattice above (V = dp²), wall
+  // lattice below (V = (dp/2)²); the ratio is the volume the wall particles must carry.
+  const double yi = 0.5 * dp, reach = kernel.support() + dp;
+  const int n = static_cast<int>(reach / (0.5 * dp)) + 2;
+  double fluid = 0, wall = 0;
+  for (int i = -n; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) {
+      const double dx = -i * dp, dy = yi - (j + 0.5) * dp;
+      if (i == 0 && j == 0) continue;
+      fluid += dp * dp * kernel.gradientFactor(std::hypot(dx, dy)) * dy;
+    }
+  for (int i = -2 * n; i <= 2 * n; ++i)
+    for (int layer = 0; layer < 2; ++layer) {
+      const double dx = -(i + 0.5) * 0.5 * dp, dy = yi + (layer + 0.5) * 0.5 * dp;
+      wall += 0.25 * dp * dp * kernel.gradientFactor(std::hypot(dx, dy)) * dy;
+    }
+  return -fluid / wall * 0.25;
+}
+
 FluidSolver::FluidSolver(const FluidParams& params, std::array<double, 2> gravity,
                          const std::string& file)
     : params_(params), gravity_(gravity), geometry_(describeGeometry(params)),
@@ -31,7 +51,9 @@ FluidSolver::FluidSolver(const FluidParams& params, std::array<double, 2> gravit
   if (!(eos_.soundSpeed() > 0))
     throw ConfigError(file + ": [fluid] the sound speed is zero: give reference_velocity > 0 "
                              "or gravity and a fluid depth");
-  ps_ = buildParticles(params, eos_, std::hypot(gravity[0], gravity[1]), file);
+  if (params_.boundaryMassFactor == 0)
+    params_.boundaryMassFactor = autoWallMassFactor(asKernel(kernel_), params.spacing);
+  ps_ = buildParticles(params_, eos_, std::hypot(gravity[0], gravity[1]), file);
   initialise();
 }
 
@@ -53,24 +75,31 @@ FluidSolver::FluidSolver(const FluidParams& params, std::array<double, 2> gravit
 
 void FluidSolver::initialise() {
   const double h = params_.h();
+  if (params_.boundaryMassFactor == 0)
+    params_.boundaryMassFactor = autoWallMassFactor(asKernel(kernel_), params_.spacing);
+  wallMass_ = params_.boundaryMassFactor * params_.referenceDensity * params_.spacing *
+              params_.spacing;
   viscosity_ = Viscosity_Morris1997(params_.dynamicViscosity, h);
+  artificial_ = Viscosity_Monaghan1992(params_.artificialViscosity, eos_.soundSpeed(), h);
   const double wDp = asKernel(kernel_).value(params_.spacing);
   const double mach2 = 1.0 / (params_.soundSpeedFactor * params_.soundSpeedFactor);
   antiClump_ = AntiClump_Monaghan2000(params_.antiClump ? mach2 : 0.0, wDp,
                                       params_.antiClumpExponent);  // Eq. (52): v_max²/c_s²
   xsph_.epsilon = params_.xsphEpsilon;
-  // Domain: the initial bounding box, widened by half its size on every side; a particle
-  // outside it has escaped (NumericalError) rather than being allowed to grow the cell grid.
+  // Domain: the initial bounding box, widened by twice its size on every side (splashes go
+  // high); a particle outside it has escaped (NumericalError) rather than being allowed to
+  // grow the cell grid.
   auto [x0, x1] = std::minmax_element(ps_.x.begin(), ps_.x.end());
   auto [y0, y1] = std::minmax_element(ps_.y.begin(), ps_.y.end());
   const double wx = std::max(*x1 - *x0, 10 * h), wy = std::max(*y1 - *y0, 10 * h);
-  domain_ = {*x0 - 0.5 * wx, *x1 + 0.5 * wx, *y0 - 0.5 * wy, *y1 + 0.5 * wy};
+  domain_ = {*x0 - 2 * wx, *x1 + 2 * wx, *y0 - 2 * wy, *y1 + 2 * wy};
   structureBaseId_ = 0;
   for (auto id : ps_.id) structureBaseId_ = std::max(structureBaseId_, id + 1);
   steps_ = 0;
   findNeighbours();
   if (params_.density == "shepard") summationDensity();
   equationOfState();
+  boundaryPressure();
   forcePass();
 }
 
@@ -79,6 +108,7 @@ void FluidSolver::initialise() {
 void FluidSolver::step(double dt) {
   if (dirty_) {  // structure particles were moved from outside: forces at the new positions
     findNeighbours();
+    boundaryPressure();
     forcePass();
     dirty_ = false;
   }
@@ -88,6 +118,7 @@ void FluidSolver::step(double dt) {
   findNeighbours();    // cell list at x^{n+1}; re-sorted in cell order every sort_interval steps
   if (params_.density == "shepard") summationDensity();  // Eq. (43)
   equationOfState();   // P = B((ρ/ρ0)^γ − 1), Eq. (44)
+  boundaryPressure();  // walls: P extrapolated from the fluid (Adami 2012) or fixed P = 0
   forcePass();         // a: pressure (48), viscosity (50), anti-clump (51–52), gravity
   kick(0.5 * dt);      // v^{n+1} = v^{n+1/2} + dt/2 a^{n+1}
   for (std::size_t k = 0; k < structureIndex_.size(); ++k) {  // window sums of the reactions
@@ -161,7 +192,7 @@ void FluidSolver::findNeighbours() {
     grid_.build(ps_.x, ps_.y, radius);
     updateStructureIndex();
   }
-  list_.build(grid_, ps_, radius);
+  list_.build(grid_, ps_, radius, params_.boundaryPressure == "extrapolated");
 }
 
 void FluidSolver::equationOfState() {
@@ -181,6 +212,10 @@ void FluidSolver::densityRatePass() {
 }
 void FluidSolver::summationDensity() {
   std::visit([this](const auto& k) { summationDensityWith(k); }, kernel_);
+}
+void FluidSolver::boundaryPressure() {
+  if (params_.boundaryPressure == "extrapolated")
+    std::visit([this](const auto& k) { boundaryPressureWith(k); }, kernel_);
 }
 void FluidSolver::forcePass() {
   std::visit([this](const auto& k) { forcePassWith(k); }, kernel_);
@@ -245,7 +280,36 @@ void FluidSolver::summationDensityWith(const K& kernel) {
     if (kind[i] == kFluid) ps_.rho[i] = out[i];
 }
 
-// The pair law, per unit m_i m_j: g_ij = −(P_i/ρ_i² + P_j/ρ_j² + R_ij) ∇_i W_ij   (Eqs. 48, 51–52)
+// Adami et al. (2012), Eq. (27) with the wall's own acceleration neglected: the wall pressure
+// balances the fluid's weight between the fluid particle and the wall particle.
+template <class K>
+void FluidSolver::boundaryPressureWith(const K& kernel) {
+  const std::size_t n = ps_.size();
+  const double *x = ps_.x.data(), *y = ps_.y.data(), *rho = ps_.rho.data(), *p = ps_.p.data();
+  const std::int32_t* kind = ps_.kind.data();
+  double *pb = ps_.p.data(), *rhob = ps_.rho.data(), *pr2 = pOverRho2_.data();
+  const double gx = gravity_[0], gy = gravity_[1];
+  const Eos_Tait eos = eos_;
+  const double rho0 = params_.referenceDensity;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kind[i] == kFluid) continue;
+    double num = 0, den = 0;
+    for (const std::int32_t j : list_.of(i)) {
+      if (kind[j] != kFluid) continue;
+      const double dx = x[i] - x[j], dy = y[i] - y[j];
+      const double w = kernel.w(std::sqrt(dx * dx + dy * dy));
+      num += (p[j] + rho[j] * (gx * dx + gy * dy)) * w;
+      den += w;
+    }
+    const double pw = den > 0 ? std::max(0.0, num / den) : 0.0;
+    pb[i] = pw;
+    rhob[i] = pw > 0 ? eos.density(pw) : rho0;
+    pr2[i] = pw / (rhob[i] * rhob[i]);
+  }
+}
+
+// The pair law, per unit m_i m_j: g_ij = −(P_i/ρ_i² + P_j/ρ_j² + R_ij + Π_ij) ∇_i W_ij (48, 49, 51–52)
 //                                        + (Morris viscosity coefficient) v_ij     (Eq. 50).
 // Every factor is symmetric in (i, j) and r_ij, v_ij change sign exactly, so g_ji = −g_ij
 // bitwise. Fluid particles gather a_i = Σ_j m_j g_ij + g; structure particles gather the
@@ -259,6 +323,8 @@ void FluidSolver::forcePassWith(const K& kernel) {
   double *ax = ps_.ax.data(), *ay = ps_.ay.data();
   const Viscosity_Morris1997 visc = viscosity_;
   const AntiClump_Monaghan2000 clump = antiClump_;
+  const Viscosity_Monaghan1992 art = artificial_;
+  const bool useArt = art.alphaCh > 0;
   const bool useClump = clump.epsilon > 0;
   const double gx = gravity_[0], gy = gravity_[1];
   if (!structureIndex_.empty()) {
@@ -275,18 +341,19 @@ void FluidSolver::forcePassWith(const K& kernel) {
     const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], rhoi = rho[i], pi = pr2[i];
     const bool structure = ki == kStructure;
     double sx = 0, sy = 0;
-    for (const std::int32_t j : list_.of(i)) {
-      if (structure && kind[j] != kFluid) continue;
+    for (const std::int32_t j : list_.of(i)) {  // (a structure particle lists fluid only)
       const double dx = xi - x[j], dy = yi - y[j];
       const double r2 = dx * dx + dy * dy;
       const double r = std::sqrt(r2);
       const double f = kernel.gradFactor(r);
       const double pij = pi + pr2[j];
       const double rij = useClump ? clump.term(pij, kernel.w(r)) : 0.0;
-      const double s1 = -(pij + rij) * f;
+      const double dvx = vxi - vx[j], dvy = vyi - vy[j];
+      const double piij = useArt ? art.pi(rhoi, rho[j], dvx * dx + dvy * dy, r2) : 0.0;
+      const double s1 = -(pij + rij + piij) * f;
       const double s2 = visc.coefficient(rhoi, rho[j], f, r2);
-      const double gxij = s1 * dx + s2 * (vxi - vx[j]);
-      const double gyij = s1 * dy + s2 * (vyi - vy[j]);
+      const double gxij = s1 * dx + s2 * dvx;
+      const double gyij = s1 * dy + s2 * dvy;
       sx += m[j] * gxij;
       sy += m[j] * gyij;
     }
@@ -316,8 +383,7 @@ void FluidSolver::setStructureParticles(std::span<const std::int64_t> ids,
                     std::to_string(n) + " ids)");
   if (structureExtIds_.empty() && n > 0) {
     structureExtIds_.assign(ids.begin(), ids.end());
-    const double mb = params_.boundaryMassFactor * params_.referenceDensity * params_.spacing *
-                      params_.spacing;
+    const double mb = wallMass_;
     for (std::size_t k = 0; k < n; ++k)
       ps_.add(Kind::Structure, x[k], y[k], params_.referenceDensity, 0.0, mb,
               structureBaseId_ + static_cast<std::int64_t>(k));

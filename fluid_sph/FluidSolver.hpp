@@ -14,6 +14,12 @@
 // Every per-particle sum is a gather over that particle's neighbour list (no scatter, no
 // atomics), in a fixed order, so results are identical run to run for a given thread count.
 //
+// Walls: with boundary_pressure = "extrapolated" each wall and structure particle
+// takes the pressure of the fluid around it, extrapolated with the hydrostatic term (Adami, Hu &
+// Adams 2012, Eq. 27, wall acceleration taken as 0), clamped at 0 so walls never attract:
+//   P_b = max(0, Σ_f (P_f + ρ_f g · (x_b − x_f)) W_bf / Σ_f W_bf),  ρ_b = EOS⁻¹(P_b);
+// with "fixed" (the default) they keep ρ0 and P = 0 as the paper's §3.5 says.
+//
 // Coupling (paper §4.1): structure particles are moving boundary particles with ρ = ρ0 and
 // P = 0 fixed; their positions and velocities are set from outside at the start of each
 // coupling window (setStructureParticles) and drift with that velocity inside it. The solver
@@ -34,10 +40,16 @@
 #include "fluid_sph/KernelRegistry.hpp"
 #include "fluid_sph/NeighbourList.hpp"
 #include "fluid_sph/ParticleSet.hpp"
+#include "fluid_sph/Viscosity_Monaghan1992.hpp"
 #include "fluid_sph/Viscosity_Morris1997.hpp"
 #include "fluid_sph/Xsph_Monaghan1989.hpp"
 
 namespace sphdem::fluid {
+
+/// The wall-particle mass factor (× ρ0 Δp²) for which a fluid particle resting on a flat wall of
+/// two layers at Δp/2 (first fluid row Δp/2 above the wall line, layers at Δp/4 and 3Δp/4
+/// below) has Σ_j V_j ∇W_ij = 0: the wall completes the truncated kernel support.
+double autoWallMassFactor(const Kernel& kernel, double spacing);
 
 class FluidSolver {
  public:
@@ -66,6 +78,8 @@ class FluidSolver {
   /// the last call, in the order of the ids given to setStructureParticles. Resets the average.
   void structureForces(std::vector<double>& fx, std::vector<double>& fy);
   const std::vector<std::int64_t>& structureIds() const { return structureExtIds_; }
+  /// Mass given to wall and structure particles [kg].
+  double wallParticleMass() const { return wallMass_; }
 
   // ---- state and diagnostics -------------------------------------------------------------
   const ParticleSet& particles() const { return ps_; }
@@ -81,7 +95,7 @@ class FluidSolver {
   /// Surge front: Δp/2 beyond the largest x of fluid particles within front_band Δp of the bed
   /// that have at least front_min_neighbours fluid neighbours.
   double frontPosition() const;
-  /// Mean neighbours per fluid/structure particle at the last search.
+  /// Mean neighbours (fluid and wall) per fluid particle at the last search.
   double meanNeighbours() const { return list_.meanCount(); }
   /// Σ m v over fluid particles [kg m/s].
   std::array<double, 2> totalMomentum() const;
@@ -97,9 +111,11 @@ class FluidSolver {
   void equationOfState();
   void densityRatePass();
   void forcePass();
+  void boundaryPressure();
   template <class K> void densityRatePassWith(const K& kernel);
   template <class K> void summationDensityWith(const K& kernel);
   template <class K> void forcePassWith(const K& kernel);
+  template <class K> void boundaryPressureWith(const K& kernel);
   void updateStructureIndex();
 
   FluidParams params_;
@@ -108,6 +124,7 @@ class FluidSolver {
   AnyKernel kernel_;
   Eos_Tait eos_;
   Viscosity_Morris1997 viscosity_;
+  Viscosity_Monaghan1992 artificial_;
   AntiClump_Monaghan2000 antiClump_;
   Xsph_Monaghan1989 xsph_;
   ParticleSet ps_;
@@ -116,6 +133,7 @@ class FluidSolver {
   std::vector<double> pOverRho2_, scratch_;
   std::vector<std::int64_t> scratchInt_;
   std::vector<std::int32_t> order_;
+  double wallMass_ = 0;
   double time_ = 0;
   long long steps_ = 0;
   double maxAccel_ = 0;

@@ -5,7 +5,7 @@
 namespace sphdem::fluid {
 
 void NeighbourList::build(const neighbours::CellGrid& grid, const ParticleSet& ps,
-                          double radius) {
+                          double radius, bool wallLists) {
   const std::size_t n = ps.size();
   const double r2max = radius * radius;
   const double* x = ps.x.data();
@@ -21,7 +21,8 @@ void NeighbourList::build(const neighbours::CellGrid& grid, const ParticleSet& p
     std::int32_t* counts = counts_.data();
 #pragma omp parallel for schedule(static) reduction(max : maxCount) reduction(+ : pairs, listed)
     for (std::size_t i = 0; i < n; ++i) {
-      if (kind[i] == static_cast<std::int32_t>(Kind::Boundary)) {
+      const bool fluid = kind[i] == static_cast<std::int32_t>(Kind::Fluid);
+      if (!fluid && (!wallLists && kind[i] == static_cast<std::int32_t>(Kind::Boundary))) {
         counts[i] = 0;
         continue;
       }
@@ -30,15 +31,18 @@ void NeighbourList::build(const neighbours::CellGrid& grid, const ParticleSet& p
       int c = 0;
       grid.forEachCandidate(i, [&](std::size_t j) {
         const double dx = xi - x[j], dy = yi - y[j];
-        if (dx * dx + dy * dy < r2max && j != i) {
+        if (dx * dx + dy * dy < r2max && j != i &&
+            (fluid || kind[j] == static_cast<std::int32_t>(Kind::Fluid))) {
           if (c < stride) out[c] = static_cast<std::int32_t>(j);
           ++c;
         }
       });
       counts[i] = c;
       maxCount = std::max(maxCount, c);
-      pairs += c;
-      ++listed;
+      if (fluid) {
+        pairs += c;
+        ++listed;
+      }
     }
     pairs_ = pairs;
     listed_ = listed;

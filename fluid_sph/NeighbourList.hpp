@@ -1,7 +1,8 @@
 #pragma once
 // Verlet-free neighbour lists rebuilt every step from the cell list (cells of side 2h, the 3×3
-// block around each particle, r² < (2h)² test). Only particles that gather (fluid and structure)
-// get a list; fixed boundary particles only appear as neighbours. Each particle owns a fixed
+// block around each particle, r² < (2h)² test). Fluid particles list every neighbour; wall and
+// structure particles list only their fluid neighbours (for the wall pressure and the reaction
+// forces), and none at all when `wallLists` is false. Each particle owns a fixed
 // slice of `stride` slots, so the parallel build writes without synchronisation and the order
 // of neighbours (cell order, then index) is deterministic for any thread count. The stride
 // grows (and the build repeats) if a particle has more neighbours than fit.
@@ -16,13 +17,14 @@ namespace sphdem::fluid {
 
 class NeighbourList {
  public:
-  void build(const neighbours::CellGrid& grid, const ParticleSet& ps, double radius);
+  void build(const neighbours::CellGrid& grid, const ParticleSet& ps, double radius,
+             bool wallLists);
 
   std::span<const std::int32_t> of(std::size_t i) const {
     return {slots_.data() + i * static_cast<std::size_t>(stride_),
             static_cast<std::size_t>(counts_[i])};
   }
-  /// Mean neighbours per particle that has a list.
+  /// Mean neighbours (of any kind) per fluid particle.
   double meanCount() const {
     return listed_ ? static_cast<double>(pairs_) / static_cast<double>(listed_) : 0.0;
   }

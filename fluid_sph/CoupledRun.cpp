@@ -1,0 +1,114 @@
+#include "fluid_sph/CoupledRun.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <memory>
+
+#include "CaseParticipant.hpp"
+#include "common/Error.hpp"
+#include "common/Progress.hpp"
+#include "common/config/CaseFile.hpp"
+#include "common/config/CaseSettings.hpp"
+#include "common/output/FrameWriter.hpp"
+#include "common/output/Schedule.hpp"
+#include "fluid_sph/FluidSolver.hpp"
+
+namespace sphdem::fluid {
+
+RunResult runCoupled(const std::string& path, const RunOptions& options) {
+  const auto wallStart = std::chrono::steady_clock::now();
+  config::CaseFile file(path);
+  config::CaseSettings cs;
+  config::OutputSettings os;
+  FluidParams fp;
+  {
+    config::Schema sc, so, sf;
+    declare(sc, cs);
+    declare(so, os);
+    declare(sf, fp);
+    file.parse("case", sc);
+    file.parse("output", so, false);
+    file.parse("fluid", sf);
+  }
+  validate(fp, path);
+  const std::string dir = config::prepareRunDirectory(os, cs, options.outDir);
+  FluidSolver solver(fp, cs.gravity, path);
+  spdlog::info("fluid (coupled): {} fluid + {} boundary particles, dp = {} m, h = {} m, c_s = {:.3f} m/s",
+               solver.particles().count(Kind::Fluid), solver.particles().count(Kind::Boundary),
+               fp.spacing, fp.h(), solver.eos().soundSpeed());
+
+  coupling::Participant participant(
+      coupling::participantOptions(file, coupling::Role::Fluid, "fluid_sph", dir));
+  std::unique_ptr<output::FrameWriter> writer;
+  if (os.enabled) {
+    writer = std::make_unique<output::FrameWriter>(dir + "/fluid.h5");
+    writer->setMetadata("program", "fluid_sph");
+    writer->setMetadata("case", cs.name);
+    writer->setMetadata("particle_spacing", fp.spacing);
+    writer->setMetadata("smoothing_length", fp.h());
+  }
+  output::PeriodicSchedule frames(os.frameInterval), probes(fp.probeInterval);
+  Progress progress("fluid", cs.endTime);
+  double maxFluct = 0;
+  coupling::InterfaceState state;
+  coupling::InterfaceForces forces;
+  try {
+    participant.initialize();
+    while (participant.isCouplingOngoing()) {
+      if (participant.isWindowStart()) {
+        // 2. The solid's interface particles at t_n become the moving boundary particles.
+        state = participant.readState();
+        solver.setStructureParticles(state.ids, state.x, state.y, state.vx, state.vy,
+                                     state.radius);
+      }
+      if (writer && frames.due(solver.time())) writeFrame(*writer, solver);
+      if (probes.due(solver.time())) {
+        solver.checkState();
+        maxFluct = std::max(maxFluct, solver.maxDensityFluctuation());
+      }
+      const double dt = std::min(participant.maxTimeStepSize(), solver.stableTimeStep());
+      solver.step(dt);
+      participant.advance(dt);
+      if (participant.isWindowComplete()) {
+        // 3. The window-averaged force on each solid particle, and the reaction on the fluid.
+        forces.ids = solver.structureIds();
+        solver.structureForces(forces.fx, forces.fy);
+        const auto reaction = solver.takeStructureReaction();
+        forces.reactionX = reaction[0];
+        forces.reactionY = reaction[1];
+        participant.writeForces(forces);
+      }
+      progress.update(solver.time(), solver.stepCount());
+    }
+    participant.finalize();
+  } catch (const std::exception& e) {
+    participant.reportError(e.what());
+    if (writer) writeFrame(*writer, solver);  // the last state, for inspection
+    throw;
+  }
+  if (writer) writeFrame(*writer, solver);
+  RunResult result;
+  result.runDir = dir;
+  result.steps = solver.stepCount();
+  result.particles = solver.particles().size();
+  result.maxDensityFluctuation = maxFluct;
+  result.wallSeconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
+  const auto timing = participant.timing();
+  std::ofstream js(dir + "/fluid_summary.json");
+  js.precision(10);
+  js << "{\n  \"program\": \"fluid_sph\",\n  \"mode\": \"coupled\",\n  \"steps\": " << result.steps
+     << ",\n  \"particles\": " << result.particles << ",\n  \"wall_s\": " << result.wallSeconds
+     << ",\n  \"compute_s\": " << timing.computeSeconds << ",\n  \"wait_s\": " << timing.waitSeconds
+     << ",\n  \"max_density_fluctuation\": " << maxFluct << "\n}\n";
+  spdlog::info("fluid (coupled): {} steps, {:.1f} s wall ({:.1f} s computing, {:.1f} s waiting), "
+               "largest |rho-rho0|/rho0 = {:.4f}",
+               result.steps, result.wallSeconds, timing.computeSeconds, timing.waitSeconds,
+               maxFluct);
+  return result;
+}
+
+}  // namespace sphdem::fluid
