@@ -17,4 +17,7 @@ if awk -v l="$load" 'BEGIN { exit !(l > 0.5) }'; then
   echo "warning: load average $load before the run: other processes compete for the cores, so" \
        "multi-thread timings will be low" >&2
 fi
-OMP_PROC_BIND=${OMP_PROC_BIND:-false} exec "$exe" "$@"
+# Passive waiting: with the default spinning, one other runnable process on the machine (the
+# coupled stack runs three) stalls every barrier; with 127 k particles a phase lasts ~1 ms, so
+# sleeping threads cost nothing measurable when the cores are free.
+OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive} exec "$exe" "$@"
