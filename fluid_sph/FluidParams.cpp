@@ -54,10 +54,11 @@ void declare(config::Schema& s, FluidParams& p) {
       "Wall/structure particle pressure: extrapolated from the fluid with the hydrostatic "
       "correction (Adami et al. 2012), or fixed at the EOS value at rho0, P = 0 (paper §3.5)");
   s.real("boundary_mass_factor", p.boundaryMassFactor).nonNegative().doc(
-      "Mass of a wall/structure particle as a multiple of ρ0 Δp² (1: Eq. 55 with the fluid "
-      "spacing, as the paper's denser walls); 0 means automatic: the mass "
-      "that makes the kernel-gradient sum of a fluid particle resting on a flat two-layer wall "
-      "vanish (about 0.28 for Wendland at h = 1.25 Δp; 0.25 would be the wall's own volume)");
+      "Mass of a wall/structure particle as a multiple of ρ0 Δp²; 0 means automatic: the mass "
+      "for which a fluid particle resting on a flat two-layer wall is in hydrostatic balance — "
+      "with extrapolated wall pressure the mass that completes its kernel-gradient sum (0.28 "
+      "for Wendland at h = 1.25 Δp), with fixed P = 0 twice that (0.56), since such a wall "
+      "supplies only the P_i/ρ_i² half of the pressure term");
   s.real("time_step", p.timeStep).unit("s").nonNegative().doc(
       "Fixed time step (paper: 4e-6); 0 means adaptive (CFL, viscous and force conditions)");
   s.real("cfl_factor", p.cflFactor).positive().max(1.0).doc(

@@ -42,7 +42,7 @@ struct FluidParams {
   int antiClumpExponent = 4;
   double xsphEpsilon = 0.5;
   std::string boundaryPressure = "fixed";  // "fixed" (P = 0) | "extrapolated"
-  double boundaryMassFactor = 1.0;  // wall/structure particle mass = factor · ρ0 Δp²; 0: auto
+  double boundaryMassFactor = 0.0;  // wall/structure particle mass = factor · ρ0 Δp²; 0: auto
   // Time step.
   double timeStep = 0.0;  // fixed dt; 0: adaptive
   double cflFactor = 0.25;

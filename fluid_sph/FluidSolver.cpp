@@ -51,8 +51,7 @@ FluidSolver::FluidSolver(const FluidParams& params, std::array<double, 2> gravit
   if (!(eos_.soundSpeed() > 0))
     throw ConfigError(file + ": [fluid] the sound speed is zero: give reference_velocity > 0 "
                              "or gravity and a fluid depth");
-  if (params_.boundaryMassFactor == 0)
-    params_.boundaryMassFactor = autoWallMassFactor(asKernel(kernel_), params.spacing);
+  if (params_.boundaryMassFactor == 0) params_.boundaryMassFactor = autoMassFactor();
   ps_ = buildParticles(params_, eos_, std::hypot(gravity[0], gravity[1]), file);
   initialise();
 }
@@ -75,8 +74,7 @@ FluidSolver::FluidSolver(const FluidParams& params, std::array<double, 2> gravit
 
 void FluidSolver::initialise() {
   const double h = params_.h();
-  if (params_.boundaryMassFactor == 0)
-    params_.boundaryMassFactor = autoWallMassFactor(asKernel(kernel_), params_.spacing);
+  if (params_.boundaryMassFactor == 0) params_.boundaryMassFactor = autoMassFactor();
   wallMass_ = params_.boundaryMassFactor * params_.referenceDensity * params_.spacing *
               params_.spacing;
   viscosity_ = Viscosity_Morris1997(params_.dynamicViscosity, h);
@@ -101,6 +99,14 @@ void FluidSolver::initialise() {
   equationOfState();
   boundaryPressure();
   forcePass();
+}
+
+double FluidSolver::autoMassFactor() const {
+  // A fluid particle next to the wall feels −Σ_j m_j (P_i/ρ_i² + P_j/ρ_j²) ∇W. An extrapolated
+  // wall (P_j ≈ P_i) balances it when the wall completes the gradient sum; a wall at P_j = 0
+  // supplies only the P_i/ρ_i² half, so it needs twice the mass.
+  const double completing = autoWallMassFactor(asKernel(kernel_), params_.spacing);
+  return params_.boundaryPressure == "extrapolated" ? completing : 2.0 * completing;
 }
 
 // ---- the algorithm ------------------------------------------------------------------------

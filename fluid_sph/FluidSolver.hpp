@@ -18,7 +18,9 @@
 // takes the pressure of the fluid around it, extrapolated with the hydrostatic term (Adami, Hu &
 // Adams 2012, Eq. 27, wall acceleration taken as 0), clamped at 0 so walls never attract:
 //   P_b = max(0, Σ_f (P_f + ρ_f g · (x_b − x_f)) W_bf / Σ_f W_bf),  ρ_b = EOS⁻¹(P_b);
-// with "fixed" (the default) they keep ρ0 and P = 0 as the paper's §3.5 says.
+// with "fixed" (the default) they keep ρ0 and P = 0 as the paper's §3.5 says. Their mass is
+// chosen (boundary_mass_factor = 0, automatic) so that a fluid particle resting on a flat wall
+// is in hydrostatic balance: see autoWallMassFactor().
 //
 // Coupling (paper §4.1): structure particles are moving boundary particles with ρ = ρ0 and
 // P = 0 fixed; their positions and velocities are set from outside at the start of each
@@ -104,6 +106,7 @@ class FluidSolver {
 
  private:
   void initialise();
+  double autoMassFactor() const;
   void kick(double halfDt);
   void drift(double dt);
   void findNeighbours();

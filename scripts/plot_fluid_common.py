@@ -21,7 +21,8 @@ def fluid_binary():
 
 def run_case(config, out_dir, threads, end_time=None):
     """Runs fluid_sph on configs/<config>.toml into out_dir; returns its summary.json."""
-    cmd = [fluid_binary(), os.path.join(ROOT, "configs", config + ".toml"), "--out", out_dir,
+    config_dir = os.environ.get("FLUID_CONFIG_DIR", os.path.join(ROOT, "configs"))
+    cmd = [fluid_binary(), os.path.join(config_dir, config + ".toml"), "--out", out_dir,
            "--threads", str(threads), "--log-level", "warn"]
     if end_time is not None:
         cmd += ["--end-time", str(end_time)]
