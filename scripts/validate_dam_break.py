@@ -133,7 +133,7 @@ def main():
             sc = ax.scatter(f["x"][m], f["y"][m], s=0.6, c=np.hypot(f["vx"], f["vy"])[m],
                             cmap="jet", vmin=0, vmax=2.5)
             ax.scatter(f["x"][~m], f["y"][~m], s=0.2, c="0.5")
-            ax.set_aspect("equal"), ax.set_xlim(-0.01, 0.595), ax.set_ylim(-0.01, 0.45)
+            ax.set_aspect("equal"), ax.set_xlim(-0.01, 0.595), ax.set_ylim(-0.01, 0.6)
             ax.set_title(f"{r['label']}, t = {f['time']:.1f} s", fontsize=7)
             ax.tick_params(labelsize=5)
     fig.colorbar(sc, ax=axes, shrink=0.6, label="speed [m/s]")
