@@ -6,9 +6,11 @@ add_library(fluid_sph_lib
   Geometry.cpp
   NeighbourList.cpp
   FluidSolver.cpp
-  FluidRun.cpp)
+  FluidRun.cpp
+  CoupledRun.cpp)
 target_include_directories(fluid_sph_lib PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fluid_sph_lib PUBLIC sphdem_common OpenMP::OpenMP_CXX PRIVATE ${HDF5_C_LIBRARIES})
+target_link_libraries(fluid_sph_lib PUBLIC sphdem_common sphdem_case_participant OpenMP::OpenMP_CXX
+                      PRIVATE ${HDF5_C_LIBRARIES})
 
 add_executable(fluid_sph main.cpp)
 target_link_libraries(fluid_sph PRIVATE fluid_sph_lib CLI11::CLI11)

@@ -29,6 +29,9 @@ std::string jsonList(const std::vector<double>& v) {
   return o.str();
 }
 
+
+}  // namespace
+
 void writeFrame(output::FrameWriter& w, const FluidSolver& s) {
   const ParticleSet& p = s.particles();
   w.beginFrame(s.time(), s.stepCount());
@@ -40,8 +43,6 @@ void writeFrame(output::FrameWriter& w, const FluidSolver& s) {
   w.scalar("kind", std::span<const std::int32_t>(p.kind));
   w.endFrame();
 }
-
-}  // namespace
 
 std::string configReference() {
   config::CaseSettings c;

@@ -6,7 +6,13 @@
 
 #include "common/config/Schema.hpp"
 
+namespace sphdem::output {
+class FrameWriter;
+}
+
 namespace sphdem::fluid {
+
+class FluidSolver;
 
 struct RunOptions {
   std::string outDir;     // overrides [output] directory
@@ -24,6 +30,10 @@ struct RunResult {
 /// Runs the case file at `path`. Writes <run dir>/fluid.h5, fluid.xmf, summary.json and a copy
 /// of the case. Throws ConfigError/IoError (user problems) and NumericalError.
 RunResult runCase(const std::string& path, const RunOptions& options);
+
+/// Writes the solver's current state as one frame (position, velocity, density, pressure, id,
+/// kind).
+void writeFrame(output::FrameWriter& w, const FluidSolver& s);
 
 /// The Markdown reference of the sections fluid_sph reads.
 std::string configReference();

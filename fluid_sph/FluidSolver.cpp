@@ -132,6 +132,13 @@ void FluidSolver::step(double dt) {
     structSumY_[k] += structFy_[structureIndex_[k]] * dt;
   }
   structSumDt_ += dt;
+  if (!structureIndex_.empty()) {  // and the fluid's own sum of what the structure did to it
+    double sx = 0, sy = 0;
+    for (std::size_t i = 0; i < onFluidX_.size(); ++i) sx += onFluidX_[i], sy += onFluidY_[i];
+    reactionSumX_ += sx * dt;
+    reactionSumY_ += sy * dt;
+  }
+  reactionSumDt_ += dt;
   time_ += dt;
   ++steps_;
 }
@@ -333,12 +340,17 @@ void FluidSolver::forcePassWith(const K& kernel) {
   const bool useArt = art.alphaCh > 0;
   const bool useClump = clump.epsilon > 0;
   const double gx = gravity_[0], gy = gravity_[1];
-  if (!structureIndex_.empty()) {
+  const bool coupled = !structureIndex_.empty();
+  if (coupled) {
     structFx_.resize(n);
     structFy_.resize(n);
+    onFluidX_.assign(n, 0.0);
+    onFluidY_.assign(n, 0.0);
   }
   double* sfx = structFx_.data();
   double* sfy = structFy_.data();
+  double* ofx = onFluidX_.data();
+  double* ofy = onFluidY_.data();
   double maxA2 = 0, maxV2 = 0;
 #pragma omp parallel for schedule(static) reduction(max : maxA2, maxV2)
   for (std::size_t i = 0; i < n; ++i) {
@@ -346,7 +358,7 @@ void FluidSolver::forcePassWith(const K& kernel) {
     if (ki != kFluid && ki != kStructure) continue;
     const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], rhoi = rho[i], pi = pr2[i];
     const bool structure = ki == kStructure;
-    double sx = 0, sy = 0;
+    double sx = 0, sy = 0, fromStructX = 0, fromStructY = 0;
     for (const std::int32_t j : list_.of(i)) {  // (a structure particle lists fluid only)
       const double dx = xi - x[j], dy = yi - y[j];
       const double r2 = dx * dx + dy * dy;
@@ -362,6 +374,14 @@ void FluidSolver::forcePassWith(const K& kernel) {
       const double gyij = s1 * dy + s2 * dvy;
       sx += m[j] * gxij;
       sy += m[j] * gyij;
+      if (coupled && kind[j] == kStructure) {
+        fromStructX += m[j] * gxij;
+        fromStructY += m[j] * gyij;
+      }
+    }
+    if (coupled && !structure) {
+      ofx[i] = m[i] * fromStructX;
+      ofy[i] = m[i] * fromStructY;
     }
     if (structure) {
       sfx[i] = m[i] * sx;
@@ -387,6 +407,9 @@ void FluidSolver::setStructureParticles(std::span<const std::int64_t> ids,
   if (x.size() != n || y.size() != n || vx.size() != n || vy.size() != n || r.size() != n)
     throw UserError("structure particles: ids, x, y, vx, vy and r must have the same length (" +
                     std::to_string(n) + " ids)");
+  if (!structureExtIds_.empty() &&
+      !std::equal(ids.begin(), ids.end(), structureExtIds_.begin(), structureExtIds_.end()))
+    removeStructureParticles();  // the interface set changed: replace it
   if (structureExtIds_.empty() && n > 0) {
     structureExtIds_.assign(ids.begin(), ids.end());
     const double mb = wallMass_;
@@ -399,11 +422,6 @@ void FluidSolver::setStructureParticles(std::span<const std::int64_t> ids,
     structFy_.assign(ps_.size(), 0.0);
     pOverRho2_.resize(ps_.size(), 0.0);
     updateStructureIndex();
-  } else if (!std::equal(ids.begin(), ids.end(), structureExtIds_.begin(),
-                         structureExtIds_.end())) {
-    throw UserError("structure particles: the ids differ from those of the first call (" +
-                    std::to_string(structureExtIds_.size()) + " ids); give the same ids in the "
-                    "same order every window");
   }
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t i = structureIndex_[k];
@@ -425,6 +443,34 @@ void FluidSolver::structureForces(std::vector<double>& fx, std::vector<double>& 
   std::fill(structSumX_.begin(), structSumX_.end(), 0.0);
   std::fill(structSumY_.begin(), structSumY_.end(), 0.0);
   structSumDt_ = 0;
+}
+
+void FluidSolver::removeStructureParticles() {
+  // Stable: the other particles keep their order; the structure particles go last and are cut.
+  order_.clear();
+  for (std::size_t i = 0; i < ps_.size(); ++i)
+    if (ps_.kind[i] != kStructure) order_.push_back(static_cast<std::int32_t>(i));
+  const std::size_t keep = order_.size();
+  for (std::size_t i = 0; i < ps_.size(); ++i)
+    if (ps_.kind[i] == kStructure) order_.push_back(static_cast<std::int32_t>(i));
+  ps_.permute(order_, scratch_, scratchInt_);
+  ps_.truncate(keep);
+  pOverRho2_.resize(keep);
+  structureExtIds_.clear();
+  structureIndex_.clear();
+  structFx_.clear();
+  structFy_.clear();
+  onFluidX_.clear();
+  onFluidY_.clear();
+  structSumX_.clear();
+  structSumY_.clear();
+}
+
+std::array<double, 2> FluidSolver::takeStructureReaction() {
+  std::array<double, 2> r{0, 0};
+  if (reactionSumDt_ > 0) r = {reactionSumX_ / reactionSumDt_, reactionSumY_ / reactionSumDt_};
+  reactionSumX_ = reactionSumY_ = reactionSumDt_ = 0;
+  return r;
 }
 
 void FluidSolver::updateStructureIndex() {

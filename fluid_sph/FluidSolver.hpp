@@ -70,9 +70,10 @@ class FluidSolver {
   double stableTimeStep() const;
 
   // ---- coupling: structure particles ------------------------------------------------------
-  /// Sets the structure particles' positions, velocities and radii. The first call creates
-  /// them (ids are the caller's); later calls must give the same ids in the same order
-  /// (UserError otherwise).
+  /// Sets the structure particles' positions, velocities and radii (ids are the caller's).
+  /// When the ids differ from the last call's (fracture opened new surface, a piece left), the
+  /// structure particles are replaced by the new set; call it at a window start, after
+  /// structureForces().
   void setStructureParticles(std::span<const std::int64_t> ids, std::span<const double> x,
                              std::span<const double> y, std::span<const double> vx,
                              std::span<const double> vy, std::span<const double> r);
@@ -80,6 +81,10 @@ class FluidSolver {
   /// the last call, in the order of the ids given to setStructureParticles. Resets the average.
   void structureForces(std::vector<double>& fx, std::vector<double>& fy);
   const std::vector<std::int64_t>& structureIds() const { return structureExtIds_; }
+  /// Σ over fluid particles of the force the structure particles exerted on them [N], averaged
+  /// over the steps since the last call — summed on the fluid side, independently of
+  /// structureForces(), so Newton's third law can be checked. Resets the average.
+  std::array<double, 2> takeStructureReaction();
   /// Mass given to wall and structure particles [kg].
   double wallParticleMass() const { return wallMass_; }
 
@@ -120,6 +125,7 @@ class FluidSolver {
   template <class K> void forcePassWith(const K& kernel);
   template <class K> void boundaryPressureWith(const K& kernel);
   void updateStructureIndex();
+  void removeStructureParticles();
 
   FluidParams params_;
   std::array<double, 2> gravity_;
@@ -151,6 +157,9 @@ class FluidSolver {
   std::vector<double> structFx_, structFy_;      // current reaction, by array index
   std::vector<double> structSumX_, structSumY_;  // Σ f dt, by structure k
   double structSumDt_ = 0;
+  // Per fluid particle: the part of m_i a_i due to structure neighbours (the reaction check).
+  std::vector<double> onFluidX_, onFluidY_;
+  double reactionSumX_ = 0, reactionSumY_ = 0, reactionSumDt_ = 0;
 };
 
 }  // namespace sphdem::fluid

@@ -38,6 +38,14 @@ struct ParticleSet {
     id.push_back(pid), kind.push_back(static_cast<std::int32_t>(k));
   }
 
+  /// Keeps the first n particles.
+  void truncate(std::size_t n) {
+    for (auto* a : {&x, &y, &vx, &vy, &ax, &ay, &rho, &drho, &p, &m, &xsx, &xsy, &radius})
+      a->resize(n);
+    id.resize(n);
+    kind.resize(n);
+  }
+
   /// Reorders every array so that new index k holds old particle order[k]; `scratch` buffers
   /// are reused between calls.
   template <class Index>

@@ -1,5 +1,5 @@
 // fluid_sph: weakly compressible SPH fluid, standalone (dam break, still tank).
-//   fluid_sph CASE.toml [--out DIR] [--threads N] [--log-level info] [--end-time T]
+//   fluid_sph CASE.toml [--out DIR] [--threads N] [--log-level info] [--end-time T] [--coupled]
 //   fluid_sph --config-reference
 #include <omp.h>
 #include <spdlog/spdlog.h>
@@ -9,6 +9,7 @@
 
 #include "common/Error.hpp"
 #include "common/Log.hpp"
+#include "fluid_sph/CoupledRun.hpp"
 #include "fluid_sph/FluidRun.hpp"
 
 int main(int argc, char** argv) {
@@ -16,13 +17,15 @@ int main(int argc, char** argv) {
   std::string casePath, logLevel = "info";
   sphdem::fluid::RunOptions options;
   int threads = 0;
-  bool reference = false;
+  bool reference = false, coupled = false;
   app.add_option("case", casePath, "Case file (TOML)");
   app.add_option("--out", options.outDir, "Run directory (overrides [output] directory)");
   app.add_option("--threads", threads, "OpenMP threads (default: all)")->check(CLI::NonNegativeNumber);
   app.add_option("--log-level", logLevel, "trace, debug, info, warn or error");
   app.add_option("--end-time", options.endTime, "Simulated end time [s] (overrides [case])");
   app.add_flag("--config-reference", reference, "Print the case-file reference and exit");
+  app.add_flag("--coupled", coupled,
+               "Run as the fluid participant of a coupled run ([coupling] names the coupler)");
   CLI11_PARSE(app, argc, argv);
   try {
     if (reference) {
@@ -33,7 +36,8 @@ int main(int argc, char** argv) {
     sphdem::setupLogging("fluid_sph", logLevel);
     if (threads > 0) omp_set_num_threads(threads);
     spdlog::info("{} OpenMP thread(s)", omp_get_max_threads());
-    auto r = sphdem::fluid::runCase(casePath, options);
+    auto r = coupled ? sphdem::fluid::runCoupled(casePath, options)
+                     : sphdem::fluid::runCase(casePath, options);
     spdlog::info("run directory {}, wall time {:.2f} s", r.runDir, r.wallSeconds);
     return 0;
   } catch (const sphdem::UserError& e) {

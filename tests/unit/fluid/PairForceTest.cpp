@@ -108,4 +108,39 @@ TEST_P(EveryKernelPairs, StructureParticlesGetTheReaction) {
   EXPECT_EQ(fx[0], 0.0);
 }
 
+// The fluid's own sum of what the structure did to it (takeStructureReaction) is the third-law
+// partner of structureForces(); and when fracture changes the interface set, the structure
+// particles are replaced, not refused.
+TEST_P(EveryKernelPairs, ReactionSumAndChangingInterfaceSet) {
+  FluidSolver s(freeParams(GetParam()), {0.0, 0.0}, jitteredBlock(12, 10, 0.01, 5));
+  const std::size_t fluid = s.particles().size();
+  std::vector<std::int64_t> ids{7, 8, 9};
+  std::vector<double> x{0.03, 0.045, 0.06}, y(3, 0.047), vx(3, 0.1), vy(3, 0.0), r(3, 0.0025);
+  s.setStructureParticles(ids, x, y, vx, vy, r);
+  for (int k = 0; k < 5; ++k) s.step(0.5 * s.stableTimeStep());
+  std::vector<double> fx, fy;
+  s.structureForces(fx, fy);
+  const auto reaction = s.takeStructureReaction();
+  double sfx = fx[0] + fx[1] + fx[2], sfy = fy[0] + fy[1] + fy[2];
+  const double scale = std::hypot(sfx, sfy);
+  ASSERT_GT(scale, 0.0);
+  // Pairwise equal and opposite, summed in another order: round-off only (1e-12 relative).
+  EXPECT_NEAR(reaction[0], -sfx, 1e-12 * scale);
+  EXPECT_NEAR(reaction[1], -sfy, 1e-12 * scale);
+
+  // A bond broke: particle 8 left the interface, 10 and 11 joined it.
+  std::vector<std::int64_t> ids2{7, 9, 10, 11};
+  std::vector<double> x2{0.03, 0.06, 0.07, 0.08}, y2(4, 0.05), v2(4, 0.0), r2(4, 0.0025);
+  s.setStructureParticles(ids2, x2, y2, v2, v2, r2);
+  EXPECT_EQ(s.structureIds(), ids2);
+  EXPECT_EQ(s.particles().size(), fluid + 4);
+  EXPECT_EQ(s.particles().count(Kind::Structure), 4u);
+  s.step(0.5 * s.stableTimeStep());
+  s.structureForces(fx, fy);
+  ASSERT_EQ(fx.size(), 4u);
+  const auto reaction2 = s.takeStructureReaction();
+  const double sum2 = fx[0] + fx[1] + fx[2] + fx[3];
+  EXPECT_NEAR(reaction2[0], -sum2, 1e-12 * std::max(std::fabs(sum2), 1e-9));
+}
+
 INSTANTIATE_TEST_SUITE_P(Registry, EveryKernelPairs, ::testing::ValuesIn(kernelNames()));

@@ -1,0 +1,7 @@
+# Integration: the three real processes, through the launch script.
+add_test(NAME integration.coupled_stack
+         COMMAND /usr/bin/python3 -m unittest -v test_coupled_stack
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(integration.coupled_stack PROPERTIES
+  ENVIRONMENT "SPHDEM_BUILD=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1"
+  TIMEOUT 400 LABELS integration)
