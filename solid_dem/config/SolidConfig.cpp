@@ -105,6 +105,10 @@ void declare(Schema& s, SolidConfig& c) {
   s.real("time_step_safety", c.timeStepSafety).positive().max(1.4).doc(
       "Δt = safety × min √(m/Σk) over particles; leapfrog is stable below √2 by Gershgorin's "
       "bound on the translational stiffness");
+  s.integer("interface_layers", c.interfaceLayers).min(1).max(1000).doc(
+      "Coupled runs: layers of particles, from the surface in, sent to the fluid as moving "
+      "boundary particles (1: particles with fewer than 6 intact bonds; each further layer adds "
+      "their intact-bonded neighbours; the paper lets every particle in the kernel act)");
   s.boolean("bond_moment", c.bondMoment).doc(
       "Bonds also carry a bending moment k̄_n I Δθ (PFC parallel bond); off matches the "
       "derivation of Eqs. 17–18");

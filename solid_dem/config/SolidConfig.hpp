@@ -70,6 +70,7 @@ struct SolidConfig {
   double massScale = 1.0;
   double timeStepSafety = 0.8;
   bool bondMoment = false;
+  int interfaceLayers = 1;  ///< particle layers, from the surface in, that a coupled fluid sees
   ContactConfig contact;
   DampingConfig damping;
   StopConfig stop;

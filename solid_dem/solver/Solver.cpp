@@ -34,7 +34,7 @@ std::string num(double v) {
 }  // namespace
 
 Solver::Solver(const SolidConfig& c, std::array<double, 2> gravity, std::string caseFile)
-    : gravity_(gravity), massScale_(c.massScale) {
+    : gravity_(gravity), massScale_(c.massScale), interfaceLayers_(c.interfaceLayers) {
   bond_ = ParallelBond_Potyondy2004::fromMaterial(c.youngsModulus, c.poissonRatio, c.thickness,
                                                   c.tensileStrength, c.bondMoment);
   contact_.kn = c.contact.stiffnessScale * bond_.kn;
@@ -570,8 +570,24 @@ void Solver::interfaceParticles(InterfaceParticles& out) const {
   out.vx.clear();
   out.vy.clear();
   out.radius.clear();
-  for (std::size_t i = 0; i < p_.size(); ++i) {
-    if (intactBonds(i) >= 6) continue;
+  // Layer 1: the surface (fewer than 6 intact bonds, so also crack faces and loose particles);
+  // layer k + 1: intact-bonded neighbours of layer k.
+  const std::size_t n = p_.size();
+  layer_.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (intactBonds(i) < 6) layer_[i] = 1;
+  for (int depth = 1; depth < interfaceLayers_; ++depth)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (layer_[i] != depth) continue;
+      for (std::int32_t k = b_.adjStart[i]; k < b_.adjStart[i + 1]; ++k) {
+        const std::int32_t bond = b_.adjacency[k] >> 1;
+        if (b_.state[bond] != static_cast<std::int32_t>(BondState::Intact)) continue;
+        const std::int32_t j = (b_.adjacency[k] & 1) ? b_.a[bond] : b_.b[bond];
+        if (layer_[j] == 0) layer_[j] = depth + 1;
+      }
+    }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (layer_[i] == 0) continue;
     out.ids.push_back(p_.id[i]);
     out.x.push_back(p_.x(i));
     out.y.push_back(p_.y(i));

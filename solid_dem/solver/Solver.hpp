@@ -100,7 +100,8 @@ class Solver {
     boundaries_.at(boundary).velocity = velocity;
   }
 
-  /// Fills `out` (reusing its capacity) with the current interface particles.
+  /// Fills `out` (reusing its capacity) with the current interface particles: [solid]
+  /// interface_layers layers from the surface (fewer than 6 intact bonds) inwards.
   void interfaceParticles(InterfaceParticles& out) const;
 
   /// Σ|F_unbalanced| / Σ|F_applied + F_body + F_external| over free particles (unbalanced =
@@ -187,6 +188,8 @@ class Solver {
   std::vector<double> threadMaxMove_;
 
   long long brokenCount_ = 0;
+  int interfaceLayers_ = 1;
+  mutable std::vector<std::int32_t> layer_;  // interface depth per particle (0: not sent)
   std::optional<BreakEvent> firstBreak_;
 };
 
