@@ -3,6 +3,7 @@
 #include <omp.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <memory>
@@ -62,6 +63,13 @@ int particlesOutsideWalls(const Solver& s) {
 
 }  // namespace
 
+double coupledSubstep(double remaining, double stable) {
+  if (!(remaining > 0) || !(stable > 0)) return remaining;
+  // The tolerance keeps rounding in remaining (the window less k equal steps) from adding a step.
+  const double n = std::max(1.0, std::ceil(remaining / stable - 1e-9));
+  return remaining / n;
+}
+
 RunSummary runCoupled(const SolidCase& c, const config::CaseFile& file,
                       const RunOptions& options) {
   if (options.threads > 0) omp_set_num_threads(options.threads);
@@ -114,7 +122,7 @@ RunSummary runCoupled(const SolidCase& c, const config::CaseFile& file,
         series.forceY.push_back(fy);
         series.outsideWalls.push_back(particlesOutsideWalls(solver));
       }
-      const double dt = std::min(participant.maxTimeStepSize(), solver.stableTimeStep());
+      const double dt = coupledSubstep(participant.maxTimeStepSize(), solver.stableTimeStep());
       solver.step(dt);
       participant.advance(dt);
       if (solver.steps() % 1000 == 0) {

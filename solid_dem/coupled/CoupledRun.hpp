@@ -12,4 +12,11 @@ namespace sphdem::solid {
 /// run directory. A failure is reported to the coupler before it is rethrown.
 RunSummary runCoupled(const SolidCase& c, const config::CaseFile& file, const RunOptions& options);
 
+/// The solid's next step in a window with `remaining` seconds left: the window split into the
+/// fewest EQUAL steps no longer than `stable` (n = ceil(remaining/stable), dt = remaining/n).
+/// Stepping min(remaining, stable) instead ends each window with a short remainder step; the
+/// semi-implicit Euler of Solver::integrate (v += a dt, x += v dt) with that periodic change of
+/// dt is unstable for the bonded lattice (the breaking gate blew up within 4 ms).
+double coupledSubstep(double remaining, double stable);
+
 }  // namespace sphdem::solid

@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "SolidTestUtil.hpp"
 #include "common/Error.hpp"
+#include "solid_dem/coupled/CoupledRun.hpp"
 #include "solid_dem/solver/Solver.hpp"
 
 using namespace sphdem::solid;
@@ -74,4 +76,27 @@ TEST(CouplingApi, InterfaceIsTheSurfaceAndGrowsWhenBondsBreak) {
   for (std::size_t i = 0; i < n; ++i) interiorAfter += s.intactBonds(i) == 6;
   EXPECT_EQ(after.ids.size(), n - interiorAfter);
   EXPECT_GE(after.ids.size(), view.ids.size());
+}
+
+// The adapter's subcycling: a window is split into equal steps no longer than the stable step
+// (the breaking gate, window 1e-5 s and stable step 2.344e-6 s, blew up with four full steps and
+// a 0.62e-6 s remainder in every window).
+TEST(CouplingApi, WindowIsSplitIntoEqualStablesteps) {
+  for (double stable : {2.344e-6, 2.532e-6, 2.0e-6, 1.0e-5, 3.0e-5}) {
+    const double window = 1.0e-5;
+    double remaining = window;
+    std::vector<double> steps;
+    while (remaining > 1e-18 && steps.size() < 100) {
+      const double dt = coupledSubstep(remaining, stable);
+      steps.push_back(dt);
+      remaining -= dt;
+    }
+    const auto n = static_cast<std::size_t>(std::ceil(window / stable - 1e-9));
+    ASSERT_EQ(steps.size(), n) << "stable " << stable;
+    for (double dt : steps) {
+      EXPECT_LE(dt, stable * (1 + 1e-12));
+      EXPECT_NEAR(dt, window / static_cast<double>(n), 1e-12 * window);
+    }
+  }
+  EXPECT_EQ(coupledSubstep(0.0, 1e-6), 0.0);
 }
