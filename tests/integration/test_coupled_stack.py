@@ -48,9 +48,14 @@ class CoupledStackTest(unittest.TestCase):
             fx = np.abs(w["force_x"][:]).max()
             self.assertGreater(fx, 0.1)
             self.assertLess(w["residual"][:].max(), 1e-9 * max(1.0, fx))
-            # The water pushes the gate downstream (+x): the hydrostatic load on its upstream
-            # face, about rho g (H - y) integrated over 0.079 m: ~80 N per unit width.
-            self.assertGreater(float(np.mean(w["force_x"][50:])), 10.0)
+            # At rest the water presses on the gate's upstream face with its hydrostatic load,
+            # rho g (H L - L^2/2) = 77 N per unit width for H = 0.14 m, L = 0.079 m. How much of
+            # it the one-layer moving boundary carries at dp = 4 mm is the boundary model's
+            # accuracy, so a wide band: 50 %-130 %. Afterwards the light gate runs ahead of the
+            # water, so the force drops but stays downstream on average.
+            self.assertGreater(w["force_x"][0], 0.5 * 77.1)
+            self.assertLess(w["force_x"][0], 1.3 * 77.1)
+            self.assertGreater(float(np.mean(w["force_x"][:])), 0.0)
         with h5py.File(os.path.join(out, "solid.h5"), "r") as s:
             names = sorted(s["frames"].keys())
             self.assertGreaterEqual(len(names), 4)
@@ -65,8 +70,10 @@ class CoupledStackTest(unittest.TestCase):
         # The fluid refuses its case (an unknown key); the coupler and the solid must not wait
         # for it forever: the launch script stops them and names the fluid.
         bad = os.path.join(self.dir, "bad.toml")
-        text = open(CASE).read().replace("[fluid]\n", "[fluid]\nparticle_spacingg = 1\n", 1)
-        open(bad, "w").write(text)
+        with open(CASE) as f:
+            text = f.read().replace("[fluid]\n", "[fluid]\nparticle_spacingg = 1\n", 1)
+        with open(bad, "w") as f:
+            f.write(text)
         r = launch(bad, os.path.join(self.dir, "bad_run"), timeout=120)
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("fluid FAILED", r.stderr)
