@@ -50,9 +50,9 @@ class CoupledStackTest(unittest.TestCase):
             self.assertLess(w["residual"][:].max(), 1e-9 * max(1.0, fx))
             # At rest the water presses on the gate's upstream face with its hydrostatic load,
             # rho g (H L - L^2/2) = 77 N per unit width for H = 0.14 m, L = 0.079 m. How much of
-            # it the one-layer moving boundary carries at dp = 4 mm is the boundary model's
-            # accuracy, so a wide band: 50 %-130 %. Afterwards the light gate runs ahead of the
-            # water, so the force drops but stays downstream on average.
+            # it the moving boundary carries is the boundary model's accuracy (two layers of
+            # discs at dp = 2 mm: ~118 %), so a wide band: 50-130 %. Afterwards the light gate
+            # runs ahead of the water, so the force drops, but it stays downstream on average.
             self.assertGreater(w["force_x"][0], 0.5 * 77.1)
             self.assertLess(w["force_x"][0], 1.3 * 77.1)
             self.assertGreater(float(np.mean(w["force_x"][:])), 0.0)
