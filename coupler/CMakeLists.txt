@@ -13,9 +13,11 @@ target_include_directories(sphdem_case_participant PUBLIC ${CMAKE_CURRENT_SOURCE
 target_link_libraries(sphdem_case_participant PUBLIC sphdem_participant sphdem_common)
 
 # coupler_lib: the hub (handshake, window scheme, checks, exchange record).
-add_library(coupler_lib hub/Coupler.cpp hub/ExchangeRecord.cpp)
+# Replay: the hub and one participant played from a record, to rerun the other side alone.
+add_library(coupler_lib hub/Coupler.cpp hub/ExchangeRecord.cpp hub/Replay.cpp)
 target_include_directories(coupler_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/hub)
-target_link_libraries(coupler_lib PUBLIC sphdem_participant sphdem_common PRIVATE cppzmq)
+target_link_libraries(coupler_lib PUBLIC sphdem_participant sphdem_common
+                      PRIVATE cppzmq ${HDF5_C_LIBRARIES})
 
 add_executable(coupler main.cpp)
 target_link_libraries(coupler PRIVATE coupler_lib CLI11::CLI11)

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "Coupler.hpp"
+#include "Replay.hpp"
 #include "common/Error.hpp"
 #include "common/Log.hpp"
 #include "common/Progress.hpp"
@@ -17,10 +18,29 @@ int main(int argc, char** argv) {
                "ZeroMQ, one coupling window at a time"};
   std::string casePath, outDir, logLevel = "info";
   bool reference = false;
+  std::string replayPath, replayFor;
+  bool warnOnly = false;
+  double tolerance = 0, timeoutOverride = 0, connectTimeoutOverride = 0;
   app.add_option("case", casePath, "Case file (TOML) with [case], [coupling], [output]");
   app.add_option("--out", outDir, "Run directory (overrides [output] directory)");
   app.add_option("--log-level", logLevel, "trace, debug, info, warn, error");
   app.add_flag("--config-reference", reference, "Print the Markdown reference of the keys");
+  app.add_option("--replay", replayPath,
+                 "Replay a coupling.h5 recorded with record_messages = true: play the coupler "
+                 "and the other participant, so one side runs alone (needs --for)");
+  app.add_option("--for", replayFor, "With --replay: the side that runs for real")
+      ->check(CLI::IsMember({"solid", "fluid"}));
+  app.add_flag("--warn-only", warnOnly,
+               "With --replay: a difference from the record is reported but exits 0");
+  app.add_option("--tolerance", tolerance,
+                 "With --replay: relative tolerance of the comparison (default 0: bitwise)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--timeout", timeoutOverride,
+                 "Override [coupling] timeout (s); also told to the participants (debugging)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--connect-timeout", connectTimeoutOverride,
+                 "Override [coupling] connect_timeout (s), the coupler's wait for Hello")
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
 
   config::CaseSettings caseSettings;
@@ -44,8 +64,13 @@ int main(int argc, char** argv) {
     file.parse("case", caseSchema);
     file.parse("coupling", couplingSchema);
     file.parse("output", outputSchema, false);
+    if (timeoutOverride > 0) coupling.timeout = timeoutOverride;
+    if (connectTimeoutOverride > 0) coupling.connectTimeout = connectTimeoutOverride;
+    if (replayPath.empty() != replayFor.empty())
+      throw UserError("coupler: --replay RECORD.h5 and --for solid|fluid go together");
     std::string runDir = config::prepareRunDirectory(output, caseSettings, outDir);
-    setupLogging("coupler", logLevel, runDir + "/coupler.log");
+    setupLogging("coupler", logLevel,
+                 runDir + (replayPath.empty() ? "/coupler.log" : "/replay.log"));
 
     coupling::CouplerOptions o;
     o.endpoint = config::resolveEndpoint(coupling, runDir);
@@ -59,6 +84,28 @@ int main(int argc, char** argv) {
       throw ConfigError(casePath + ": [coupling] heartbeat_interval = " +
                         std::to_string(coupling.heartbeatInterval) + " must be less than timeout = " +
                         std::to_string(coupling.timeout) + ", or a live peer would be taken for dead");
+    if (!replayPath.empty()) {
+      coupling::ReplayOptions r;
+      r.endpoint = o.endpoint;
+      r.caseHash = o.caseHash;
+      r.recordPath = replayPath;
+      r.side = replayFor == "solid" ? coupling::Role::Solid : coupling::Role::Fluid;
+      r.timeoutSeconds = o.timeoutSeconds;
+      r.heartbeatSeconds = o.heartbeatSeconds;
+      r.connectTimeoutSeconds = o.connectTimeoutSeconds;
+      r.tolerance = tolerance;
+      coupling::Replay replay(r);
+      auto result = replay.run();
+      std::string verdict = result.verdict(r.side);
+      std::printf("%s\n", verdict.c_str());
+      std::fflush(stdout);
+      if (result.identical()) {
+        spdlog::info("{}", verdict);
+        return 0;
+      }
+      spdlog::warn("{}", verdict);
+      return warnOnly && !result.aborted ? 0 : 1;
+    }
     o.recordPath = runDir + "/coupling.h5";
     o.recordMessages = coupling.recordMessages;
     coupling::Coupler coupler(o);

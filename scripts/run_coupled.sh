@@ -2,13 +2,18 @@
 # Launches a coupled run: the coupler, fluid_sph and solid_dem on one case file.
 #
 #   scripts/run_coupled.sh CASE.toml [--out DIR] [--threads N] [--build DIR] [-- extra args]
+#       [--debug solid|fluid [--debugger "gdb --args"]] [--manual solid|fluid]
 #
 # Each program's log goes to DIR/<program>.log (DIR defaults to runs/<case file name>). The
 # coupler's progress is shown while it runs. If any of the three exits non-zero the others are
 # stopped, the failing one is named with the tail of its log, and the script exits non-zero.
+# --debug SIDE runs that side under the debugger in the foreground, the others in the
+# background; --manual SIDE starts the others and prints the command to start SIDE by hand.
+# Both run on DIR/case_debug.toml, the case with [coupling] timeout and connect_timeout set to
+# $SPHDEM_DEBUG_TIMEOUT (default 86400 s), so a side stopped at a breakpoint is not taken for dead.
 set -uo pipefail
 
-usage() { sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 [ $# -ge 1 ] || usage
 case_file=$1; shift
 [ -f "$case_file" ] || { echo "run_coupled: case file '$case_file' not found" >&2; exit 2; }
@@ -17,16 +22,26 @@ out="runs/$(basename "${case_file%.toml}")"
 build="$root/build"
 threads=${OMP_NUM_THREADS:-1}
 extra=()
+debug_side=""
+manual_side=""
+debugger="gdb --args"
 while [ $# -gt 0 ]; do
   case $1 in
     --out) out=$2; shift 2 ;;
     --threads) threads=$2; shift 2 ;;
     --build) build=$2; shift 2 ;;
+    --debug) debug_side=$2; shift 2 ;;
+    --manual) manual_side=$2; shift 2 ;;
+    --debugger) debugger=$2; shift 2 ;;
     --) shift; extra=("$@"); break ;;
     -h|--help) usage ;;
     *) echo "run_coupled: unknown option '$1'" >&2; usage ;;
   esac
 done
+for s in "$debug_side" "$manual_side"; do
+  case $s in ""|solid|fluid) ;; *) echo "run_coupled: --debug/--manual take 'solid' or 'fluid', not '$s'" >&2; exit 2 ;; esac
+done
+[ -z "$debug_side" ] || [ -z "$manual_side" ] || { echo "run_coupled: --debug and --manual exclude each other" >&2; exit 2; }
 # [coupling] solid_program picks the solid: solid_dem, or LAMMPS through the Python participant.
 solid_program=$(/usr/bin/python3 -c 'import sys, tomllib
 print(tomllib.load(open(sys.argv[1], "rb")).get("coupling", {}).get("solid_program", "solid_dem"))' \
@@ -37,11 +52,48 @@ done
 mkdir -p "$out" || { echo "run_coupled: cannot create run directory '$out'" >&2; exit 2; }
 rm -f "$out/coupler.ipc"
 cp "$case_file" "$out/case.toml"
+alone=${debug_side:-$manual_side}
+if [ -n "$alone" ]; then
+  # All three run on a copy whose deadlines are long: a side at a breakpoint sends no heartbeat,
+  # and a side started by hand may come long after the others.
+  debug_timeout=${SPHDEM_DEBUG_TIMEOUT:-86400}
+  /usr/bin/python3 - "$case_file" "$out/case_debug.toml" "$debug_timeout" <<'PY' || { echo "run_coupled: cannot write $out/case_debug.toml" >&2; exit 2; }
+import re, sys
+src, dst, t = sys.argv[1:]
+out, section, done = [], None, False
+for line in open(src).read().splitlines():
+    m = re.match(r"\s*\[([^\]]*)\]", line)
+    if m:
+        section = m.group(1).strip()
+        out.append(line)
+        if section == "coupling":
+            out += [f"timeout = {t}", f"connect_timeout = {t}"]
+            done = True
+        continue
+    if section == "coupling" and re.match(r"\s*(timeout|connect_timeout)\s*=", line):
+        continue
+    out.append(line)
+if not done:
+    out += ["", "[coupling]", f"timeout = {t}", f"connect_timeout = {t}"]
+open(dst, "w").write("\n".join(out) + "\n")
+PY
+  case_file="$out/case_debug.toml"
+fi
 
 declare -A pid_of name_of
 start() {  # start NAME COMMAND...
   local name=$1; shift
-  "$@" >"$out/$name.out" 2>&1 &
+  if [ "$name" = "$alone" ]; then
+    printf -v cmd '%q ' "$@"
+    if [ -n "$manual_side" ]; then
+      echo "run_coupled: start the $name yourself (in $PWD), e.g. under a debugger:"
+      echo "  ${cmd% }"
+    else
+      debug_cmd=("$@")
+    fi
+    return
+  fi
+  "$@" >"$out/$name.out" 2>&1 </dev/null &
   pid_of[$name]=$!
   name_of[$!]=$name
 }
@@ -53,6 +105,8 @@ stop_all() {
 trap 'echo "run_coupled: interrupted, stopping all" >&2; stop_all; exit 130' INT TERM
 
 t0=$(date +%s%N)
+status=0
+failed=""
 start coupler "$build/coupler/coupler" "$case_file" --out "$out" "${extra[@]}"
 start fluid "$build/fluid_sph/fluid_sph" "$case_file" --coupled --out "$out" --threads "$threads" "${extra[@]}"
 if [ "$solid_program" = lammps ]; then
@@ -61,17 +115,50 @@ if [ "$solid_program" = lammps ]; then
 else
   start solid "$build/solid_dem/solid_dem" "$case_file" --coupled --out "$out" --threads "$threads" "${extra[@]}"
 fi
-echo "run_coupled: coupler ${pid_of[coupler]}, fluid ${pid_of[fluid]}, solid ${pid_of[solid]}; logs in $out/"
+echo "run_coupled: coupler ${pid_of[coupler]}, fluid ${pid_of[fluid]:-(${debug_side:+debugger}${manual_side:+by hand})}, solid ${pid_of[solid]:-(${debug_side:+debugger}${manual_side:+by hand})}; logs in $out/"
+if [ -n "$debug_side" ]; then
+  eval "dbg=($debugger)"  # the user's words, quotes honoured
+  echo "run_coupled: the $debug_side under: $debugger ${debug_cmd[*]}"
+  trap ':' INT  # Ctrl-C belongs to the debugger; the others ignore it (background)
+  "${dbg[@]}" "${debug_cmd[@]}"
+  echo "run_coupled: debugger exited ($?); waiting up to 10 s for the others"
+  trap 'echo "run_coupled: interrupted, stopping all" >&2; stop_all; exit 130' INT TERM
+  for _ in $(seq 20); do
+    [ -n "$(jobs -rp)" ] || break
+    sleep 0.5
+  done
+  if [ -n "$(jobs -rp)" ]; then
+    echo "run_coupled: the others did not finish; stopping them" >&2
+    stop_all
+  fi
+  # Their statuses (wait -n below does not see processes already reaped).
+  for n in "${!pid_of[@]}"; do
+    wait "${pid_of[$n]}"
+    rc=$?
+    if [ $rc -ne 0 ] && [ -z "$failed" ]; then failed=$n; status=$rc; fi
+  done
+  pid_of=()
+fi
 tail -n +1 -F "$out/coupler.out" 2>/dev/null &
 tail_pid=$!
 
-status=0
-failed=""
-remaining=3
+remaining=${#pid_of[@]}
 while [ $remaining -gt 0 ]; do
-  wait -n -p done_pid "${pid_of[@]}"
+  done_pid=""
+  wait -n -p done_pid "${pid_of[@]}" 2>/dev/null
   rc=$?
-  [ -n "${done_pid:-}" ] || continue
+  if [ -z "${done_pid:-}" ]; then
+    # wait -n does not see processes bash has already reaped (e.g. while stop_all slept), and
+    # would loop here for ever: collect what is left one by one.
+    for n in "${!pid_of[@]}"; do
+      wait "${pid_of[$n]}" 2>/dev/null
+      rc=$?
+      unset "pid_of[$n]"
+      remaining=$((remaining - 1))
+      if [ $rc -ne 0 ] && [ -z "$failed" ]; then failed=$n; status=$rc; sleep 2; stop_all; fi
+    done
+    continue
+  fi
   remaining=$((remaining - 1))
   name=${name_of[$done_pid]}
   unset "pid_of[$name]"

@@ -246,6 +246,10 @@ void Coupler::run() {
       record_->setAttribute("case_hash", options_.caseHash);
       record_->setAttribute("window_size", options_.windowSize);
       record_->setAttribute("protocol_version", static_cast<double>(kProtocolVersion));
+      // The schedule, for replay (Replay.hpp).
+      record_->setAttribute("start_time", options_.startTime);
+      record_->setAttribute("end_time", options_.endTime);
+      record_->setAttribute("windows", static_cast<double>(windows_));
     }
     spdlog::info("coupler listening at {}: {} windows of {} s", options_.endpoint, windows_,
                  options_.windowSize);

@@ -12,7 +12,9 @@ ExchangeRecord::ExchangeRecord(const std::string& path, bool recordMessages)
           std::vector<std::string>{"window", "time", "interface_particles", "force_x", "force_y",
                                    "residual", "fluid_compute_s", "fluid_wait_s",
                                    "solid_compute_s", "solid_wait_s", "coupler_relay_s"})),
-      recordMessages_(recordMessages) {}
+      recordMessages_(recordMessages) {
+  series_->setAttribute("record_messages", recordMessages ? 1.0 : 0.0);
+}
 
 ExchangeRecord::~ExchangeRecord() = default;
 

@@ -5,3 +5,11 @@ add_test(NAME integration.coupled_stack
 set_tests_properties(integration.coupled_stack PROPERTIES
   ENVIRONMENT "SPHDEM_BUILD=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1"
   TIMEOUT 400 LABELS integration)
+
+# Replay: the solid (and the fluid) rerun alone against `coupler --replay`, bitwise.
+add_test(NAME integration.replay
+         COMMAND /usr/bin/python3 -m unittest -v test_replay
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(integration.replay PROPERTIES
+  ENVIRONMENT "SPHDEM_BUILD=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1"
+  TIMEOUT 120 LABELS integration)
