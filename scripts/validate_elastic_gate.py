@@ -35,13 +35,20 @@ def frames(path):
     with h5py.File(path, "r") as f:
         for name in sorted(f["frames"].keys()):
             g = f["frames"][name]
-            out.append((float(g.attrs["time"]), g["id"][:], g["position"][:, :2].copy(),
+            pos = g["position"][:, :2].copy()
+            ids = g["id"][:] if "id" in g else np.arange(len(pos))  # LAMMPS frames: index order
+            out.append((float(g.attrs["time"]), ids, pos,
                         {k: g[k][:] for k in g.keys() if k not in ("id", "position")}))
     return out
 
 
 def free_end_series(solid_h5):
-    """Mean displacement of the free end's particles (the bottom row of the gate) over time."""
+    """Mean displacement of the free end's particles (the bottom row of the gate) over time.
+    For the LAMMPS solid (solid_lammps.h5), its own series of the free-end disc."""
+    if os.path.basename(solid_h5) == "solid_lammps.h5":
+        with h5py.File(solid_h5, "r") as f:
+            s = f["series"]
+            return s["time"][:], s["tip_dx"][:], s["tip_dy"][:], 1
     fr = frames(solid_h5)
     t0, ids0, x0, _ = fr[0]
     radius = fr[0][3]["radius"]
@@ -80,7 +87,8 @@ def coupling_split(run_dir, wall):
 
 def snapshots(run_dir, times, path):
     fl = frames(os.path.join(run_dir, "fluid.h5"))
-    so = frames(os.path.join(run_dir, "solid.h5"))
+    solid_h5 = os.path.join(run_dir, "solid.h5")
+    so = frames(solid_h5 if os.path.exists(solid_h5) else os.path.join(run_dir, "solid_lammps.h5"))
     fig, axes = plt.subplots(3, 3, figsize=(12, 9), sharex=True, sharey=True)
     for ax, t in zip(axes.flat, times):
         kf = int(np.argmin([abs(f[0] - t) for f in fl]))
@@ -123,7 +131,10 @@ def main():
     if not a.no_run:
         open(os.path.join(a.out, "wall_s.txt"), "w").write(f"{wall}\n")
 
-    t, dx, dy, ntip = free_end_series(os.path.join(a.out, "solid.h5"))
+    solid_h5 = os.path.join(a.out, "solid.h5")
+    if not os.path.exists(solid_h5):
+        solid_h5 = os.path.join(a.out, "solid_lammps.h5")
+    t, dx, dy, ntip = free_end_series(solid_h5)
     ex_t, ex_x = load_ref("chrono_Ex10X.txt")
     ey_t, ey_y = load_ref("chrono_Ex10Y.txt")
     ex_x = ex_x - ex_x[0]  # the first sample's offset (reference/README.md)

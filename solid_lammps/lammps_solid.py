@@ -131,7 +131,7 @@ def run(args) -> int:
     lat = lattice_mod.build(solid["bodies"][0], solid["boundaries"])
     if not lat.clamped.any():
         log.warning("no disc is clamped: the gate is free ([[solid.boundaries]] kind = \"clamp\")")
-    surface = lat.surface()
+    surface = lat.surface(solid["interface_layers"])
     tip = tip_index(lat)
     from lammps_engine import LammpsSolid
     engine = LammpsSolid(lat, solid, cfg["case"]["gravity"], run_dir)

@@ -38,9 +38,17 @@ class Lattice:
     def bond_counts(self) -> np.ndarray:
         return np.bincount(self.bonds.ravel(), minlength=self.size)
 
-    def surface(self) -> np.ndarray:
-        """Indices of discs with fewer than the 6 bonds of a disc inside the lattice."""
-        return np.flatnonzero(self.bond_counts() < 6)
+    def surface(self, layers: int = 1) -> np.ndarray:
+        """Indices of discs with fewer than the 6 bonds of a disc inside the lattice, and, for
+        each further layer, their bonded neighbours (as solid_dem's interface_layers)."""
+        depth = np.where(self.bond_counts() < 6, 1, 0)
+        for d in range(1, layers):
+            i, j = self.bonds[:, 0], self.bonds[:, 1]
+            grow_j = (depth[i] == d) & (depth[j] == 0)
+            grow_i = (depth[j] == d) & (depth[i] == 0)
+            depth[j[grow_j]] = d + 1
+            depth[i[grow_i]] = d + 1
+        return np.flatnonzero(depth > 0)
 
 
 def rectangle(origin, size, r: float, row_direction: str = "x"):

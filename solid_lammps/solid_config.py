@@ -90,6 +90,8 @@ def solid_schema() -> Schema:
            doc="Multiplies every disc's mass (gravity still acts on the true mass)")
     s.real("time_step_safety", 0.8, positive=True, max=1.4,
            doc="Δt = safety × √(m / Σk) with Σk over a full disc's six bonds")
+    s.integer("interface_layers", 1, min=1, max=1000,
+              doc="Layers of discs, from the surface in, sent to the fluid (as solid_dem)")
     s.boolean("bond_moment", False, doc="Must be false: LAMMPS 20220106 has no bond style that "
                                        "carries a moment (the BPM package came later)")
     s.table("contact", contact, doc="solid_dem's contact law (unused here)")
