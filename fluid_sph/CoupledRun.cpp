@@ -20,20 +20,11 @@ namespace sphdem::fluid {
 
 RunResult runCoupled(const std::string& path, const RunOptions& options) {
   const auto wallStart = std::chrono::steady_clock::now();
-  config::CaseFile file(path);
-  config::CaseSettings cs;
-  config::OutputSettings os;
-  FluidParams fp;
-  {
-    config::Schema sc, so, sf;
-    declare(sc, cs);
-    declare(so, os);
-    declare(sf, fp);
-    file.parse("case", sc);
-    file.parse("output", so, false);
-    file.parse("fluid", sf);
-  }
-  validate(fp, path);
+  const FluidCase fc = loadFluidCase(path);
+  const config::CaseFile& file = fc.file;
+  const config::CaseSettings& cs = fc.caseSettings;
+  const config::OutputSettings& os = fc.output;
+  const FluidParams& fp = fc.fluid;
   const std::string dir = config::prepareRunDirectory(os, cs, options.outDir);
   FluidSolver solver(fp, cs.gravity, path);
   spdlog::info("fluid (coupled): {} fluid + {} boundary particles, dp = {} m, h = {} m, c_s = {:.3f} m/s",

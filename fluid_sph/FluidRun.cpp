@@ -56,22 +56,26 @@ std::string configReference() {
   return sc.markdown("case") + "\n" + so.markdown("output") + "\n" + sf.markdown("fluid");
 }
 
+FluidCase loadFluidCase(const std::string& path) {
+  FluidCase c{config::CaseFile(path), {}, {}, {}};
+  config::Schema sc, so, sf;
+  declare(sc, c.caseSettings);
+  declare(so, c.output);
+  declare(sf, c.fluid);
+  c.file.parse("case", sc);
+  c.file.parse("output", so, false);
+  c.file.parse("fluid", sf);
+  validate(c.fluid, path);
+  return c;
+}
+
 RunResult runCase(const std::string& path, const RunOptions& options) {
   const auto wallStart = std::chrono::steady_clock::now();
-  config::CaseFile file(path);
-  config::CaseSettings cs;
-  config::OutputSettings os;
-  FluidParams fp;
-  {
-    config::Schema sc, so, sf;
-    declare(sc, cs);
-    declare(so, os);
-    declare(sf, fp);
-    file.parse("case", sc);
-    file.parse("output", so, false);
-    file.parse("fluid", sf);
-  }
-  validate(fp, path);
+  FluidCase fc = loadFluidCase(path);
+  const config::CaseFile& file = fc.file;
+  config::CaseSettings& cs = fc.caseSettings;
+  const config::OutputSettings& os = fc.output;
+  const FluidParams& fp = fc.fluid;
   if (options.endTime >= 0) cs.endTime = options.endTime;
   const std::string dir = config::prepareRunDirectory(os, cs, options.outDir);
   {

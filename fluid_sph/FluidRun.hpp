@@ -4,7 +4,10 @@
 // command line over runCase().
 #include <string>
 
+#include "common/config/CaseFile.hpp"
+#include "common/config/CaseSettings.hpp"
 #include "common/config/Schema.hpp"
+#include "fluid_sph/FluidParams.hpp"
 
 namespace sphdem::output {
 class FrameWriter;
@@ -26,6 +29,18 @@ struct RunResult {
   double maxDensityFluctuation = 0;
   double wallSeconds = 0;
 };
+
+/// The sections fluid_sph reads, parsed and validated.
+struct FluidCase {
+  config::CaseFile file;
+  config::CaseSettings caseSettings;
+  config::OutputSettings output;
+  FluidParams fluid;
+};
+
+/// Reads [case], [output] and [fluid] of the case file at `path` and validates them. Throws
+/// ConfigError.
+FluidCase loadFluidCase(const std::string& path);
 
 /// Runs the case file at `path`. Writes <run dir>/fluid.h5, fluid.xmf, summary.json and a copy
 /// of the case. Throws ConfigError/IoError (user problems) and NumericalError.
