@@ -204,11 +204,12 @@ TEST_F(CouplerFixture, SilentSolidIsNamedAfterTheDeadline) {
 
 namespace sphdem::coupling::testing {
 
-// Slow is not dead: a fluid that needs 1.2 s per window, three times the silence deadline of
-// 0.4 s, finishes because its advance() calls send heartbeats (every 0.1 s) and the coupler
-// heartbeats the waiting solid.
+// Slow is not dead: a fluid that needs 2 s per window, 2.5 times the silence deadline of
+// 0.8 s, finishes because its advance() calls send heartbeats (every 0.1 s) and the coupler
+// heartbeats the waiting solid. (The deadline is 8 heartbeat intervals: a loaded CI machine may
+// delay a thread, but not by 0.7 s.)
 TEST_F(CouplerFixture, HeartbeatsKeepASlowSideAlive) {
-  auto o = couplerOptions(2, 0.4);
+  auto o = couplerOptions(2, 0.8);
   o.heartbeatSeconds = 0.1;
   auto hub = startCoupler(o);
   std::vector<double> rx;
@@ -220,7 +221,7 @@ TEST_F(CouplerFixture, HeartbeatsKeepASlowSideAlive) {
     InterfaceState s = fluid.readState();
     while (!fluid.isWindowComplete()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      fluid.advance(std::min(fluid.maxTimeStepSize(), fluid.windowSize() / 24));
+      fluid.advance(std::min(fluid.maxTimeStepSize(), fluid.windowSize() / 40));
     }
     InterfaceForces f;
     f.ids = s.ids;
