@@ -33,14 +33,7 @@ RunResult runCoupled(const std::string& path, const RunOptions& options) {
 
   coupling::Participant participant(
       coupling::participantOptions(file, coupling::Role::Fluid, "fluid_sph", dir));
-  std::unique_ptr<output::FrameWriter> writer;
-  if (os.enabled) {
-    writer = std::make_unique<output::FrameWriter>(dir + "/fluid.h5");
-    writer->setMetadata("program", "fluid_sph");
-    writer->setMetadata("case", cs.name);
-    writer->setMetadata("particle_spacing", fp.spacing);
-    writer->setMetadata("smoothing_length", fp.h());
-  }
+  auto writer = openFrameWriter(dir, fc, solver);
   output::PeriodicSchedule frames(os.frameInterval), probes(fp.probeInterval);
   Progress progress("fluid", cs.endTime);
   double maxFluct = 0;

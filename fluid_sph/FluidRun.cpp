@@ -56,6 +56,20 @@ std::string configReference() {
   return sc.markdown("case") + "\n" + so.markdown("output") + "\n" + sf.markdown("fluid");
 }
 
+std::unique_ptr<output::FrameWriter> openFrameWriter(const std::string& dir, const FluidCase& c,
+                                                     const FluidSolver& solver) {
+  if (!c.output.enabled) return nullptr;
+  auto w = std::make_unique<output::FrameWriter>(dir + "/fluid.h5");
+  w->setMetadata("program", "fluid_sph");
+  w->setMetadata("case", c.caseSettings.name);
+  w->setMetadata("particle_spacing", c.fluid.spacing);
+  w->setMetadata("smoothing_length", c.fluid.h());
+  w->setMetadata("kernel", c.fluid.kernel);
+  w->setMetadata("reference_density", c.fluid.referenceDensity);
+  w->setMetadata("sound_speed", solver.eos().soundSpeed());
+  return w;
+}
+
 FluidCase loadFluidCase(const std::string& path) {
   FluidCase c{config::CaseFile(path), {}, {}, {}};
   config::Schema sc, so, sf;
@@ -93,17 +107,7 @@ RunResult runCase(const std::string& path, const RunOptions& options) {
                solver.stableTimeStep(), fp.timeStep > 0 ? "fixed" : "adaptive",
                solver.geometry().gatesRemoved);
 
-  std::unique_ptr<output::FrameWriter> writer;
-  if (os.enabled) {
-    writer = std::make_unique<output::FrameWriter>(dir + "/fluid.h5");
-    writer->setMetadata("program", "fluid_sph");
-    writer->setMetadata("case", cs.name);
-    writer->setMetadata("particle_spacing", fp.spacing);
-    writer->setMetadata("smoothing_length", fp.h());
-    writer->setMetadata("kernel", fp.kernel);
-    writer->setMetadata("reference_density", fp.referenceDensity);
-    writer->setMetadata("sound_speed", solver.eos().soundSpeed());
-  }
+  auto writer = openFrameWriter(dir, fc, solver);
   output::PeriodicSchedule frames(os.frameInterval), probes(fp.probeInterval);
   Progress progress("fluid_sph " + cs.name, cs.endTime);
   std::vector<double> probeT, probeFront, probeFluct, probeSpeed;

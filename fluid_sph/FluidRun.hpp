@@ -4,6 +4,8 @@
 // command line over runCase().
 #include <string>
 
+#include <memory>
+
 #include "common/config/CaseFile.hpp"
 #include "common/config/CaseSettings.hpp"
 #include "common/config/Schema.hpp"
@@ -41,6 +43,10 @@ struct FluidCase {
 /// Reads [case], [output] and [fluid] of the case file at `path` and validates them. Throws
 /// ConfigError.
 FluidCase loadFluidCase(const std::string& path);
+
+/// <dir>/fluid.h5 (+ .xmf) with the run's metadata, or null when [output] enabled = false.
+std::unique_ptr<output::FrameWriter> openFrameWriter(const std::string& dir, const FluidCase& c,
+                                                     const FluidSolver& solver);
 
 /// Runs the case file at `path`. Writes <run dir>/fluid.h5, fluid.xmf, summary.json and a copy
 /// of the case. Throws ConfigError/IoError (user problems) and NumericalError.
