@@ -16,6 +16,7 @@ std::string bodyName(const v1::Envelope& e) {
     case v1::Envelope::kError: return "Error";
     case v1::Envelope::kHeartbeat: return "Heartbeat";
     case v1::Envelope::kGoodbye: return "Goodbye";
+    case v1::Envelope::kCheckpointDone: return "CheckpointDone";
     case v1::Envelope::BODY_NOT_SET: return "an empty Envelope";
   }
   return "an unknown body";

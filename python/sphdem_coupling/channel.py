@@ -13,7 +13,8 @@ PROTOCOL_VERSION = 1
 
 BODY_NAMES = {"hello": "Hello", "welcome": "Welcome", "state": "InterfaceState",
               "forces": "InterfaceForces", "stop": "Stop", "error": "Error",
-              "heartbeat": "Heartbeat", "goodbye": "Goodbye", None: "an empty Envelope"}
+              "heartbeat": "Heartbeat", "goodbye": "Goodbye",
+              "checkpoint_done": "CheckpointDone", None: "an empty Envelope"}
 
 
 def body_name(envelope) -> str:
