@@ -1,10 +1,101 @@
 #include "Channel.hpp"
 
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <cstring>
 #include <zmq.hpp>
 
 #include "Protocol.hpp"
 
 namespace sphdem::coupling {
+namespace {
+
+std::string sizeText(std::size_t bytes) {
+  if (bytes >= (std::size_t{1} << 20) && bytes % (std::size_t{1} << 20) == 0)
+    return std::to_string(bytes >> 20) + " MiB";
+  return std::to_string(bytes) + " bytes";
+}
+
+enum class IpcState { Missing, NotSocket, Listening, Stale, Unknown };
+
+IpcState probeIpc(const std::string& path) {
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) != 0) return IpcState::Missing;
+  if (!S_ISSOCK(st.st_mode)) return IpcState::NotSocket;
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  if (path.size() >= sizeof addr.sun_path) return IpcState::Unknown;
+  std::memcpy(addr.sun_path, path.c_str(), path.size() + 1);
+  const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
+  if (fd < 0) return IpcState::Unknown;
+  const int rc = ::connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr);
+  ::close(fd);
+  return rc == 0 ? IpcState::Listening : IpcState::Stale;
+}
+
+/// Before a ROUTER binds ipc://PATH: libzmq would silently unlink whatever is at PATH, so a
+/// second coupler in the same run directory would steal the first one's socket. A socket
+/// file nobody listens on (left by a killed coupler) is stale and may go; a live one, or a
+/// file that is not a socket, is refused.
+void checkIpcPath(const std::string& endpoint) {
+  const std::string path = endpoint.substr(6);
+  switch (probeIpc(path)) {
+    case IpcState::NotSocket:
+      throw CouplingError("cannot bind endpoint '" + endpoint + "': " + path +
+                          " exists and is not a socket; refusing to replace it (remove it, or "
+                          "choose another run directory or [coupling] endpoint)");
+    case IpcState::Listening:
+      throw CouplingError("cannot bind endpoint '" + endpoint +
+                          "': another coupler is already listening there (is a run using this "
+                          "run directory still going?); stop it or use another --out");
+    default:  // missing, or stale (left by a coupler that was killed): bind replaces it
+      return;
+  }
+}
+
+}  // namespace
+
+std::string endpointDiagnosis(const std::string& endpoint) {
+  if (endpoint.rfind("ipc://", 0) != 0) return {};
+  const std::string path = endpoint.substr(6);
+  switch (probeIpc(path)) {
+    case IpcState::Missing:
+      return "; " + path + " does not exist: is the coupler running, with the same run "
+             "directory (--out)?";
+    case IpcState::Stale:
+      return "; " + path + " exists but nothing listens on it (a stale socket file left by a "
+             "coupler that was killed?): start the coupler with the same run directory";
+    case IpcState::NotSocket:
+      return "; " + path + " is not a socket";
+    default:
+      return {};
+  }
+}
+
+std::string printableId(const std::string& id) {
+  bool printable = !id.empty();
+  for (unsigned char c : id) printable = printable && c >= 0x20 && c < 0x7f;
+  if (printable) return id;
+  static const char* hex = "0123456789abcdef";
+  std::string out = "0x";
+  for (unsigned char c : id) {
+    out += hex[c >> 4];
+    out += hex[c & 15];
+  }
+  return out;
+}
+
+void decodeEnvelope(const void* data, std::size_t size, const std::string& who, v1::Envelope& out) {
+  if (size > kMaxMessageBytes)
+    throw CouplingError("message too large from " + who + ": " + std::to_string(size) +
+                        " bytes, more than the limit of " + sizeText(kMaxMessageBytes));
+  if (!out.ParseFromArray(data, static_cast<int>(size)))
+    throw CouplingError("malformed message from " + who + ": " + std::to_string(size) +
+                        " bytes that are not a valid Envelope");
+}
 
 std::string bodyName(const v1::Envelope& e) {
   switch (e.body_case()) {
@@ -27,6 +118,10 @@ Channel::Channel(Kind kind, const std::string& endpoint, const std::string& iden
   socket_ = std::make_unique<zmq::socket_t>(
       *context_, kind == Kind::Router ? zmq::socket_type::router : zmq::socket_type::dealer);
   socket_->set(zmq::sockopt::linger, 1000);  // let a final Stop/Goodbye leave on close (bounded)
+  // A peer sending more than this is disconnected by ZeroMQ (bounded memory); up to it, a
+  // frame over kMaxMessageBytes is refused by decodeEnvelope() with its size.
+  socket_->set(zmq::sockopt::maxmsgsize, static_cast<int64_t>(kTransportLimitBytes));
+  if (kind == Kind::Router && endpoint.rfind("ipc://", 0) == 0) checkIpcPath(endpoint);
   try {
     if (kind == Kind::Router) {
       socket_->set(zmq::sockopt::router_mandatory, 1);  // sending to an unknown peer fails loudly
@@ -48,7 +143,7 @@ Channel::~Channel() = default;
 
 void Channel::send(v1::Envelope& e, const std::string& to, bool dontWait) {
   e.set_protocol_version(kProtocolVersion);
-  e.set_sequence(++sequence_);
+  e.set_sequence(++sentSequence_[to]);  // per receiver: each peer sees 1, 2, 3, ...
   e.SerializeToString(&buffer_);
   try {
     const auto flags = dontWait ? zmq::send_flags::dontwait : zmq::send_flags::none;
@@ -86,11 +181,22 @@ std::optional<Received> Channel::receive(std::chrono::milliseconds timeout) {
     (void)socket_->recv(more, zmq::recv_flags::none);
     extra = true;
   }
-  std::string who = r.from.empty() ? "the coupler" : "the " + r.from;
+  std::string who = kind_ == Kind::Dealer ? "the coupler" : "the " + printableId(r.from);
   if (extra) throw CouplingError("malformed message from " + who + ": more than one frame");
-  if (!r.envelope.ParseFromArray(frame.data(), static_cast<int>(frame.size())))
-    throw CouplingError("malformed message from " + who + ": " + std::to_string(frame.size()) +
-                        " bytes that are not a valid Envelope");
+  decodeEnvelope(frame.data(), frame.size(), who, r.envelope);
+  if (r.envelope.protocol_version() == kProtocolVersion) {
+    // Each sender counts its messages from 1 (the coupler's one counter spans both
+    // participants, so a participant sees gaps), and ZeroMQ delivers in order: the counter
+    // must go up. (Another version is left to the caller, which names the version.)
+    std::uint64_t& last = lastSequence_[r.from];
+    if (r.envelope.sequence() <= last)
+      throw CouplingError("message out of order from " + who + ": " + bodyName(r.envelope) +
+                          " has sequence " + std::to_string(r.envelope.sequence()) +
+                          " but the previous message had " + std::to_string(last) +
+                          " (it must be larger, counting from 1): a message was repeated or "
+                          "reordered");
+    last = r.envelope.sequence();
+  }
   return r;
 }
 

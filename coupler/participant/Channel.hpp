@@ -3,6 +3,8 @@
 // every receive. The coupler binds a ROUTER; each participant connects a DEALER whose routing
 // id is its role ("fluid" or "solid").
 #include <chrono>
+#include <cstddef>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -15,6 +17,12 @@ class socket_t;
 }  // namespace zmq
 
 namespace sphdem::coupling {
+
+/// The largest Envelope a receiver accepts (64 MiB: about 1.4 million interface particles).
+/// A larger frame is refused with an error naming its size; frames past kTransportLimitBytes
+/// are dropped by ZeroMQ itself, which closes that peer's connection.
+inline constexpr std::size_t kMaxMessageBytes = std::size_t{64} << 20;
+inline constexpr std::size_t kTransportLimitBytes = std::size_t{256} << 20;
 
 struct Received {
   std::string from;  // routing id of the sender (ROUTER side), empty on the DEALER side
@@ -35,7 +43,9 @@ class Channel {
   /// With `dontWait`, a full queue is an error instead of a wait (PeerError).
   void send(v1::Envelope& e, const std::string& to = {}, bool dontWait = false);
   /// Waits at most `timeout` for one message. Returns nullopt on timeout. Throws
-  /// CouplingError on a frame that is not a valid Envelope (naming the sender and size).
+  /// CouplingError on a frame that is not a valid Envelope (naming the sender and size), on
+  /// more than one frame, and on a sequence number that is not larger than the sender's
+  /// previous one (a message repeated or reordered; checked for our protocol version).
   std::optional<Received> receive(std::chrono::milliseconds timeout);
 
   const std::string& endpoint() const { return endpoint_; }
@@ -49,13 +59,29 @@ class Channel {
   std::unique_ptr<zmq::socket_t> socket_;
   Kind kind_;
   std::string endpoint_;
-  std::uint64_t sequence_ = 0;
+  std::map<std::string, std::uint64_t> sentSequence_;  // per receiver (ROUTER) or "" (DEALER)
   std::size_t bytesSent_ = 0;
   std::string buffer_;
+  std::map<std::string, std::uint64_t> lastSequence_;  // per sender
   std::chrono::steady_clock::time_point lastSend_ = std::chrono::steady_clock::now();
 };
 
 /// Human-readable name of an Envelope's body ("InterfaceState", ...).
 std::string bodyName(const v1::Envelope& e);
+
+/// Parses one frame of `size` bytes from `who` ("the solid", "the coupler") into `out`.
+/// Throws CouplingError naming `who` and the size if the frame is larger than
+/// kMaxMessageBytes or is not a valid Envelope. (What Channel::receive does with each frame;
+/// the fuzz target calls it directly.)
+void decodeEnvelope(const void* data, std::size_t size, const std::string& who, v1::Envelope& out);
+
+/// For a participant that heard nothing: what is at an ipc:// endpoint's path ("; PATH does
+/// not exist: ...", "; PATH exists but nothing listens on it: ..."). Empty for other transports
+/// or when a coupler listens there.
+std::string endpointDiagnosis(const std::string& endpoint);
+
+/// A routing id as it may be shown in a message: printable ASCII as is, anything else in hex
+/// ("0x0080e4...").
+std::string printableId(const std::string& id);
 
 }  // namespace sphdem::coupling

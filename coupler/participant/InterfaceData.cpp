@@ -2,11 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "Protocol.hpp"
 
 namespace sphdem::coupling {
 namespace {
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
 
 void checkLength(std::size_t n, std::size_t expected, const char* message, const char* field,
                  const std::string& from) {
@@ -22,15 +29,53 @@ void checkFinite(const std::vector<double>& v, const std::vector<std::int64_t>& 
     if (!std::isfinite(v[k]))
       throw CouplingError(std::string(message) + " from the " + from + ": field '" + field +
                           "' of particle id " + std::to_string(ids[k]) + " (index " +
-                          std::to_string(k) + ") is " + std::to_string(v[k]) +
+                          std::to_string(k) + ") is " + number(v[k]) +
                           "; values must be finite");
 }
 
 }  // namespace
 
+void validate(const WindowSchedule& w, const std::string& from) {
+  const std::string msg = "invalid Welcome from the " + from + ": ";
+  auto finite = [&](double v, const char* field) {
+    if (!std::isfinite(v))
+      throw CouplingError(msg + "'" + field + "' is " + number(v) + "; it must be finite");
+  };
+  finite(w.windowSize, "window_size");
+  finite(w.startTime, "start_time");
+  finite(w.endTime, "end_time");
+  finite(w.timeoutSeconds, "timeout_s");
+  finite(w.heartbeatSeconds, "heartbeat_interval_s");
+  if (!(w.windowSize > 0))
+    throw CouplingError(msg + "'window_size' is " + number(w.windowSize) + "; it must be > 0");
+  if (!(w.endTime > w.startTime))
+    throw CouplingError(msg + "'end_time' " + number(w.endTime) + " is not after 'start_time' " +
+                        number(w.startTime));
+  const double n = (w.endTime - w.startTime) / w.windowSize;
+  if (!std::isfinite(n) || n > 1e15)
+    throw CouplingError(msg + "(end_time - start_time) / window_size = " + number(n) +
+                        " windows; at most 1e15 are allowed");
+  if (w.windows == 0 || std::abs(static_cast<double>(w.windows) - n) > 1.0 + 1e-9 * n)
+    throw CouplingError(msg + "'windows' is " + std::to_string(w.windows) + " but (end_time - " +
+                        "start_time) / window_size = " + number(n) +
+                        "; it must be that ratio rounded up");
+  if (!w.scheme.empty() && w.scheme != "serial_explicit")
+    throw CouplingError(msg + "'scheme' is \"" + w.scheme +
+                        "\"; this library speaks \"serial_explicit\" only");
+  if (w.timeoutSeconds < 0 || w.timeoutSeconds > kMaxTimeoutSeconds)
+    throw CouplingError(msg + "'timeout_s' is " + number(w.timeoutSeconds) +
+                        "; it must be in [0, " + number(kMaxTimeoutSeconds) + "] s");
+  if (w.heartbeatSeconds < 0 || w.heartbeatSeconds > kMaxTimeoutSeconds)
+    throw CouplingError(msg + "'heartbeat_interval_s' is " + number(w.heartbeatSeconds) +
+                        "; it must be in [0, " + number(kMaxTimeoutSeconds) + "] s");
+}
+
 void validate(const InterfaceState& s, const std::string& from) {
   const char* msg = "InterfaceState";
   const std::size_t n = s.ids.size();
+  if (!std::isfinite(s.time))
+    throw CouplingError(std::string(msg) + " from the " + from + ": 'time' is " +
+                        number(s.time) + "; it must be finite");
   checkLength(s.x.size(), n, msg, "x", from);
   checkLength(s.y.size(), n, msg, "y", from);
   checkLength(s.vx.size(), n, msg, "vx", from);
@@ -44,7 +89,7 @@ void validate(const InterfaceState& s, const std::string& from) {
   for (std::size_t k = 0; k < n; ++k)
     if (!(s.radius[k] > 0))
       throw CouplingError(std::string(msg) + " from the " + from + ": 'radius' of particle id " +
-                          std::to_string(s.ids[k]) + " is " + std::to_string(s.radius[k]) +
+                          std::to_string(s.ids[k]) + " is " + number(s.radius[k]) +
                           "; radii must be > 0");
   std::vector<std::int64_t> sorted = s.ids;
   std::sort(sorted.begin(), sorted.end());
@@ -57,6 +102,9 @@ void validate(const InterfaceState& s, const std::string& from) {
 void validate(const InterfaceForces& f, const std::vector<std::int64_t>& expectedIds,
               const std::string& from) {
   const char* msg = "InterfaceForces";
+  if (!std::isfinite(f.time))
+    throw CouplingError(std::string(msg) + " from the " + from + ": 'time' is " +
+                        number(f.time) + "; it must be finite");
   if (f.ids.size() != expectedIds.size())
     throw CouplingError(std::string(msg) + " from the " + from + ": " +
                         std::to_string(f.ids.size()) + " ids, but the InterfaceState of window " +

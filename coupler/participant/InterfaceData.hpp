@@ -39,8 +39,26 @@ struct InterfaceForces {
   std::size_t size() const { return ids.size(); }
 };
 
+/// The window schedule a Welcome carries (proto/README.md §2).
+struct WindowSchedule {
+  double windowSize = 0, startTime = 0, endTime = 0;  // s
+  std::uint64_t windows = 0;
+  std::string scheme;
+  double timeoutSeconds = 0;    // 0: the participant keeps its own
+  double heartbeatSeconds = 0;  // 0: no heartbeats
+};
+
+/// The longest deadline a Welcome may ask for (about 115 days; a debugging session uses 1 day).
+inline constexpr double kMaxTimeoutSeconds = 1e7;
+
+/// Throws CouplingError naming `from` and the field unless every time is finite, window_size
+/// > 0, end_time > start_time, windows is ceil((end - start) / window_size) (within one, for
+/// round-off), the scheme is "serial_explicit" (or empty, its default), and timeout_s and
+/// heartbeat_interval_s are in [0, kMaxTimeoutSeconds].
+void validate(const WindowSchedule& w, const std::string& from);
+
 /// Throws CouplingError naming `from`, the field and the offending index if the arrays differ
-/// in length, an id repeats or a value is not finite.
+/// in length, an id repeats or a value (or the time) is not finite.
 void validate(const InterfaceState& s, const std::string& from);
 /// As above, and the ids must equal `expectedIds` element by element.
 void validate(const InterfaceForces& f, const std::vector<std::int64_t>& expectedIds,

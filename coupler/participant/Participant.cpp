@@ -49,7 +49,9 @@ void Participant::receiveInto(void* out, int expectedBody, const char* what, dou
                       channel_->endpoint() + " within " + formatSeconds(timeoutSeconds) +
                       " s; the coupler (or the " +
                       (options_.role == Role::Fluid ? "solid" : "fluid") +
-                      " behind it) is dead or hung");
+                      " behind it) is dead or hung" +
+                      (expectedBody == v1::Envelope::kWelcome ? endpointDiagnosis(channel_->endpoint())
+                                                              : std::string()));
     auto& e = r->envelope;
     if (e.protocol_version() != kProtocolVersion)
       throw CouplingError("Participant '" + options_.name + "': the coupler speaks protocol " +
@@ -96,9 +98,9 @@ void Participant::initialize() {
   v1::Envelope welcome;
   receiveInto(&welcome, v1::Envelope::kWelcome, "Welcome", options_.connectTimeoutSeconds);
   const auto& w = welcome.welcome();
-  if (!(w.window_size() > 0) || !(w.end_time() > w.start_time()) || w.windows() == 0)
-    throw CouplingError("Participant '" + options_.name +
-                        "': invalid Welcome (window_size, start_time, end_time, windows)");
+  validate(WindowSchedule{w.window_size(), w.start_time(), w.end_time(), w.windows(), w.scheme(),
+                          w.timeout_s(), w.heartbeat_interval_s()},
+           "coupler");
   windowSize_ = w.window_size();
   startTime_ = w.start_time();
   endTime_ = w.end_time();
