@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -407,6 +408,25 @@ void FluidSolver::setStructureParticles(std::span<const std::int64_t> ids,
   if (x.size() != n || y.size() != n || vx.size() != n || vy.size() != n || r.size() != n)
     throw UserError("structure particles: ids, x, y, vx, vy and r must have the same length (" +
                     std::to_string(n) + " ids)");
+  // A structure particle far outside the domain would blow up the cell grid, one faster than
+  // sound would leave it within a window: both are a peer's bad data, not a state to run.
+  const double cs = eos_.soundSpeed();
+  for (std::size_t k = 0; k < n; ++k) {
+    char where[160];
+    if (!(x[k] >= domain_[0] && x[k] <= domain_[1] && y[k] >= domain_[2] && y[k] <= domain_[3])) {
+      std::snprintf(where, sizeof where, "at (%g, %g) is outside the fluid's domain [%g, %g] x "
+                    "[%g, %g]", x[k], y[k], domain_[0], domain_[1], domain_[2], domain_[3]);
+      throw UserError("structure particle id " + std::to_string(ids[k]) + " " + where +
+                      " (the tank's bounding box widened by twice its size)");
+    }
+    const double speed = std::hypot(vx[k], vy[k]);
+    if (!(speed <= cs)) {
+      std::snprintf(where, sizeof where, "moves at %g m/s, faster than the fluid's speed of "
+                    "sound c_s = %g m/s", speed, cs);
+      throw UserError("structure particle id " + std::to_string(ids[k]) + " " + where +
+                      ": the weakly compressible fluid cannot follow it");
+    }
+  }
   if (!structureExtIds_.empty() &&
       !std::equal(ids.begin(), ids.end(), structureExtIds_.begin(), structureExtIds_.end()))
     removeStructureParticles();  // the interface set changed: replace it
