@@ -3,7 +3,10 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -17,11 +20,21 @@ const std::vector<std::string>& CaseFile::sections() {
 }
 
 CaseFile::CaseFile(std::string path) : path_(std::move(path)) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path_, ec);
+  if (!std::filesystem::exists(status))
+    throw ConfigError(path_ + ": cannot open the case file: it does not exist (give the path "
+                      "of a TOML case file, e.g. configs/elastic_gate.toml)");
+  if (std::filesystem::is_directory(status))
+    throw ConfigError(path_ + ": cannot open the case file: it is a directory, not a TOML file");
   std::ifstream in(path_, std::ios::binary);
   if (!in)
-    throw ConfigError(path_ + ": cannot open the case file (does it exist and is it readable?)");
+    throw ConfigError(path_ + ": cannot open the case file: " + std::strerror(errno) +
+                      " (is it readable?)");
   std::ostringstream s;
   s << in.rdbuf();
+  if (in.bad())
+    throw ConfigError(path_ + ": cannot read the case file: " + std::strerror(errno));
   load(s.str());
 }
 

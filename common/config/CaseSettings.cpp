@@ -1,5 +1,7 @@
 #include "common/config/CaseSettings.hpp"
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -29,12 +31,18 @@ std::string prepareRunDirectory(const OutputSettings& o, const CaseSettings& c,
                     : !o.directory.empty() ? o.directory
                                            : "runs/" + c.name;
   std::error_code ec;
+  const std::string hint = "; choose another --out (or [output] directory)";
+  if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec))
+    throw IoError(dir + ": cannot use it as the run directory: it exists and is not a directory" +
+                  hint);
   std::filesystem::create_directories(dir, ec);
-  if (ec) throw IoError(dir + ": cannot create the run directory: " + ec.message());
+  if (ec) throw IoError(dir + ": cannot create the run directory: " + ec.message() + hint);
   std::string probe = dir + "/.write_test";
   {
     std::ofstream p(probe);
-    if (!p) throw IoError(dir + ": the run directory is not writable");
+    if (!p)
+      throw IoError(dir + ": the run directory is not writable (" + std::strerror(errno) + ")" +
+                    hint);
   }
   std::filesystem::remove(probe, ec);
   return dir;
