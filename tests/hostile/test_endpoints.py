@@ -1,0 +1,205 @@
+#!/usr/bin/python3
+"""Endpoint and file faults of the three programs: a TCP port in use, a stale ipc socket file
+(left by a killed coupler), a second coupler on a live one, an unwritable run directory, a
+missing case file. Each gets a message that names the endpoint or path and what is wrong, and
+the program's error status (2 for the coupler and for a user error; 1 for a coupling failure
+of a solver) — no crash, no hang."""
+import os
+import socket
+import time
+import unittest
+
+from hostile import Peer, Process, TempDir, assert_clean_exit, envelope, run, write_case
+
+SIDES = ("fluid", "solid")
+ALL = ("coupler", "fluid", "solid")
+
+
+def coupled_args(program):
+    return [] if program == "coupler" else ["--coupled"]
+
+
+class EndpointTest(unittest.TestCase):
+    def test_coupler_on_a_tcp_port_in_use(self):
+        with TempDir() as d, socket.socket() as busy:
+            busy.bind(("127.0.0.1", 0))
+            busy.listen()
+            port = busy.getsockname()[1]
+            case = write_case(d, f'endpoint = "tcp://127.0.0.1:{port}"\n')
+            code, out = run("coupler", case, "--out", os.path.join(d, "run"), directory=d)
+            assert_clean_exit(self, code, 2, out)
+            self.assertIn(f"cannot bind endpoint 'tcp://127.0.0.1:{port}': Address already in "
+                          "use (is another coupler running, or the port in use?)", out)
+
+    def test_solvers_on_a_tcp_port_with_no_coupler_behind_it(self):
+        # Something that is not a coupler holds the port: the solvers connect, hear no Welcome,
+        # and give up at connect_timeout with the endpoint in the message.
+        with TempDir() as d, socket.socket() as busy:
+            busy.bind(("127.0.0.1", 0))
+            busy.listen()
+            port = busy.getsockname()[1]
+            case = write_case(d, f'endpoint = "tcp://127.0.0.1:{port}"\nconnect_timeout = 1.0\n')
+            for side in SIDES:
+                with self.subTest(side=side):
+                    code, out = run(side, case, "--coupled", "--out", os.path.join(d, side),
+                                    "--threads", "1", directory=d, timeout=60)
+                    assert_clean_exit(self, code, 1, out)
+                    self.assertIn(f"no Welcome from the coupler at tcp://127.0.0.1:{port} "
+                                  "within 1 s", out)
+
+    def stale_socket(self, path):
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        s = socket.socket(socket.AF_UNIX)
+        s.bind(path)
+        s.close()  # the file stays, nobody listens: what a killed coupler leaves
+
+    def test_solvers_find_a_stale_ipc_file(self):
+        with TempDir() as d:
+            run_dir = os.path.join(d, "run")
+            ipc = os.path.join(run_dir, "coupler.ipc")
+            self.stale_socket(ipc)
+            case = write_case(d, "connect_timeout = 1.0\n")
+            for side in SIDES:
+                with self.subTest(side=side):
+                    code, out = run(side, case, "--coupled", "--out", run_dir, "--threads", "1",
+                                    directory=d, timeout=60)
+                    assert_clean_exit(self, code, 1, out)
+                    self.assertIn(f"no Welcome from the coupler at ipc://{ipc} within 1 s", out)
+                    self.assertIn(f"{ipc} exists but nothing listens on it (a stale socket file "
+                                  "left by a coupler that was killed?)", out)
+
+    def test_solvers_without_a_coupler_name_the_missing_ipc_file(self):
+        with TempDir() as d:
+            run_dir = os.path.join(d, "run")
+            case = write_case(d, "connect_timeout = 1.0\n")
+            code, out = run("solid", case, "--coupled", "--out", run_dir, directory=d, timeout=60)
+            assert_clean_exit(self, code, 1, out)
+            self.assertIn(os.path.join(run_dir, "coupler.ipc") + " does not exist: is the "
+                          "coupler running, with the same run directory (--out)?", out)
+
+    def test_coupler_replaces_a_stale_ipc_file_and_runs(self):
+        with TempDir() as d:
+            run_dir = os.path.join(d, "run")
+            ipc = os.path.join(run_dir, "coupler.ipc")
+            self.stale_socket(ipc)
+            case = write_case(d, "connect_timeout = 20.0\n")
+            coupler = Process("coupler", case, "--out", run_dir, directory=d)
+            peer = None
+            try:
+                # It listens: a participant's wrong Hello is answered (so the socket is live).
+                peer = Peer("ipc://" + ipc, "fluid")
+                peer.send(envelope("hello", participant="probe", role=1, case_hash="0"))
+                _, err = peer.recv_body("error", timeout=20)
+                self.assertIn("case hash 0 differs", err.error.reason)
+                code = coupler.wait(20)
+                assert_clean_exit(self, code, 2, coupler.output())
+            finally:
+                if peer:
+                    peer.close()
+                coupler.kill()
+
+    def test_second_coupler_on_a_live_ipc_file_is_refused(self):
+        with TempDir() as d:
+            run_dir = os.path.join(d, "run")
+            case = write_case(d, "connect_timeout = 20.0\n")
+            first = Process("coupler", case, "--out", run_dir, directory=d)
+            try:
+                ipc = os.path.join(run_dir, "coupler.ipc")
+                deadline = time.monotonic() + 20
+                while not os.path.exists(ipc) and time.monotonic() < deadline:
+                    self.assertIsNone(first.process.poll(), first.output())
+                    time.sleep(0.05)
+                code, out = run("coupler", case, "--out", run_dir, directory=d)
+                assert_clean_exit(self, code, 2, out)
+                self.assertIn(f"cannot bind endpoint 'ipc://{ipc}': another coupler is already "
+                              "listening there", out)
+                self.assertIsNone(first.process.poll(), "the first coupler must keep running")
+            finally:
+                first.kill()
+
+    def test_coupler_refuses_to_replace_a_file_that_is_not_a_socket(self):
+        with TempDir() as d:
+            run_dir = os.path.join(d, "run")
+            os.makedirs(run_dir)
+            ipc = os.path.join(run_dir, "coupler.ipc")
+            with open(ipc, "w") as f:
+                f.write("precious")
+            code, out = run("coupler", write_case(d, ""), "--out", run_dir, directory=d)
+            assert_clean_exit(self, code, 2, out)
+            self.assertIn(f"{ipc} exists and is not a socket; refusing to replace it", out)
+            with open(ipc) as f:
+                self.assertEqual(f.read(), "precious")
+
+
+class FileTest(unittest.TestCase):
+    def test_missing_case_file(self):
+        with TempDir() as d:
+            missing = os.path.join(d, "nope.toml")
+            for program in ALL:
+                with self.subTest(program=program):
+                    code, out = run(program, missing, *coupled_args(program), directory=d)
+                    assert_clean_exit(self, code, 2, out)
+                    self.assertIn(f"{missing}: cannot open the case file: it does not exist", out)
+
+    def test_case_file_that_is_a_directory(self):
+        with TempDir() as d:
+            for program in ALL:
+                with self.subTest(program=program):
+                    code, out = run(program, d, *coupled_args(program), directory=d)
+                    assert_clean_exit(self, code, 2, out)
+                    self.assertIn(f"{d}: cannot open the case file: it is a directory", out)
+
+    @unittest.skipIf(os.geteuid() == 0, "root reads any file")
+    def test_unreadable_case_file(self):
+        with TempDir() as d:
+            case = write_case(d, "")
+            os.chmod(case, 0)
+            for program in ALL:
+                with self.subTest(program=program):
+                    code, out = run(program, case, *coupled_args(program), directory=d)
+                    assert_clean_exit(self, code, 2, out)
+                    self.assertIn(f"{case}: cannot open the case file: Permission denied", out)
+
+    def test_run_directory_under_a_file(self):
+        with TempDir() as d:
+            case = write_case(d, "connect_timeout = 1.0\n")
+            blocker = os.path.join(d, "a_file")
+            open(blocker, "w").close()
+            for program in ALL:
+                with self.subTest(program=program):
+                    out_dir = os.path.join(blocker, "run")
+                    code, out = run(program, case, *coupled_args(program), "--out", out_dir,
+                                    directory=d)
+                    assert_clean_exit(self, code, 2, out)
+                    self.assertIn(f"{out_dir}: cannot create the run directory: Not a directory",
+                                  out)
+                    code, out = run(program, case, *coupled_args(program), "--out", blocker,
+                                    directory=d)
+                    assert_clean_exit(self, code, 2, out)
+                    self.assertIn(f"{blocker}: cannot use it as the run directory: it exists "
+                                  "and is not a directory", out)
+
+    def test_unwritable_run_directory(self):
+        with TempDir() as d:
+            case = write_case(d, "connect_timeout = 1.0\n")
+            if os.geteuid() == 0:
+                # Root writes through permission bits; /proc/self is a directory nobody can
+                # create files in.
+                locked, why = "/proc/self", "the run directory is not writable ("
+            else:
+                locked = os.path.join(d, "locked")
+                os.makedirs(locked)
+                os.chmod(locked, 0o500)
+                why = "the run directory is not writable (Permission denied)"
+            for program in ALL:
+                with self.subTest(program=program):
+                    code, out = run(program, case, *coupled_args(program), "--out", locked,
+                                    directory=d)
+                    assert_clean_exit(self, code, 2, out)
+                    self.assertIn(f"{locked}: {why}", out)
+            if os.geteuid() != 0:
+                os.chmod(locked, 0o700)
+
+
+if __name__ == "__main__":
+    unittest.main()
