@@ -93,6 +93,7 @@ class LammpsSolid:
         if self.natoms != lattice.size:
             raise RuntimeError(f"LAMMPS read {self.natoms} atoms, the lattice has {lattice.size}")
         self._started = False
+        self._forces_changed = False
 
     def _write_data(self, path: str) -> None:
         L = self.lattice
@@ -117,7 +118,7 @@ class LammpsSolid:
         n = max(1, math.ceil(window / self.stable_dt * (1 - 1e-12)))
         self.dt = window / n
         self.lmp.command(f"timestep {self.dt:.17g}")
-        self.lmp.command("run 0")  # set up once; every later run skips the setup (pre no)
+        self.lmp.command("run 0")
         self._started = True
         return n
 
@@ -150,6 +151,7 @@ class LammpsSolid:
         local = self._order()[indices]
         f[local, 0] = fx * self.thickness
         f[local, 1] = fy * self.thickness
+        self._forces_changed = True
 
     def steps_within(self, seconds: float) -> int:
         """Steps that take about `seconds` of wall time at the speed measured so far (all of
@@ -161,8 +163,15 @@ class LammpsSolid:
         return max(1, int(seconds * self.steps / self.run_seconds))
 
     def run(self, n: int) -> None:
+        """n velocity-Verlet steps. The first run after set_forces() does LAMMPS's setup
+        (pre yes), which recomputes the forces with the new external ones before the first
+        half-kick; `run ... pre no` skips the setup and would start the window with the force
+        array of the previous window's last step, i.e. apply the fluid's force of window n − 1
+        for the first half step of window n (README: the coupled instability this caused)."""
         t0 = time.perf_counter()
-        self.lmp.command(f"run {n} pre no post no")
+        pre = "yes" if self._forces_changed else "no"
+        self._forces_changed = False
+        self.lmp.command(f"run {n} pre {pre} post no")
         self.run_seconds += time.perf_counter() - t0
         self.steps += n
 

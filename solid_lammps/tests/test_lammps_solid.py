@@ -144,6 +144,50 @@ def lammps_available() -> bool:
         return False
 
 
+@unittest.skipUnless(lammps_available(), "needs python3-lammps")
+class EngineTest(unittest.TestCase):
+    """LAMMPS alone: the force set for a window acts over exactly that window."""
+
+    def engine(self, d):
+        from lammps_engine import LammpsSolid
+        s = parse(case_text())["solid"]
+        s["damping"] = {"model": "none", "viscous_rate": 0.0}
+        lat = lattice.build({"origin": [0.0, 0.0], "size": [0.004, 0.004], "radius": 0.000469,
+                             "row_direction": "y"}, [])
+        return lat, LammpsSolid(lat, s, [0.0, 0.0], d)
+
+    def test_each_windows_force_acts_over_that_window_only(self):
+        # A free lattice (no clamp, no gravity, no damping): bond forces are internal, so after
+        # window n the total momentum is exactly W Σ_k F_k. The force flips sign every window.
+        # With `run N pre no` the first half-kick of each window used the previous window's
+        # force (LAMMPS skips the force computation of the setup), an error of F_n dt / 2 that
+        # delayed the fluid's force by half a step and drove the gate's 10.7 kHz thickness mode
+        # unstable in the coupled elastic gate (README).
+        d = tempfile.mkdtemp(prefix="lammps_engine_")
+        try:
+            lat, eng = self.engine(d)
+            window = 4e-5
+            n = eng.set_time_step(window)
+            self.assertGreater(n, 2)
+            face = np.flatnonzero(np.isclose(lat.x, lat.x.min()))
+            expected = 0.0
+            for w in range(6):
+                f = 0.5 if w % 2 == 0 else -0.3
+                eng.set_forces(face, np.full(len(face), f), np.zeros(len(face)))
+                # Two chunks, as the heartbeat chunking may split a window.
+                eng.run(1)
+                eng.run(n - 1)
+                expected += window * f * len(face)
+                _, _, vx, vy = eng.positions()
+                px = eng.mass * float(np.sum(vx))
+                self.assertAlmostEqual(px, expected, delta=1e-9 * abs(expected) + 1e-15,
+                                       msg=f"window {w}: momentum {px!r}, impulse {expected!r}")
+                self.assertAlmostEqual(eng.mass * float(np.sum(vy)), 0.0, delta=1e-15)
+            eng.close()
+        finally:
+            shutil.rmtree(d, ignore_errors=True)
+
+
 @unittest.skipUnless(os.environ.get("SPHDEM_COUPLER") and lammps_available(),
                      "needs SPHDEM_COUPLER and python3-lammps")
 class CoupledRunTest(unittest.TestCase):
