@@ -21,3 +21,9 @@ target_link_libraries(coupler_lib PUBLIC sphdem_participant sphdem_common
 
 add_executable(coupler main.cpp)
 target_link_libraries(coupler PRIVATE coupler_lib CLI11::CLI11)
+
+# bench_exchange: one window's exchange (real hub + two real participants, zero compute) beside a
+# raw ZeroMQ relay of the same bytes; run by scripts/bench.sh, smoke-tested by ctest.
+add_executable(bench_exchange bench/bench_exchange.cpp)
+target_link_libraries(bench_exchange PRIVATE coupler_lib sphdem_participant cppzmq CLI11::CLI11
+                      spdlog::spdlog)
