@@ -144,19 +144,23 @@ Channel::~Channel() = default;
 void Channel::send(v1::Envelope& e, const std::string& to, bool dontWait) {
   e.set_protocol_version(kProtocolVersion);
   e.set_sequence(++sentSequence_[to]);  // per receiver: each peer sees 1, 2, 3, ...
-  e.SerializeToString(&buffer_);
+  // Serialize straight into the frame: an intermediate std::string costs a zero-fill (resize)
+  // and zmq_send's copy of every byte, which for a 100 k-particle state is 5 MB each.
+  const std::size_t size = e.ByteSizeLong();
+  zmq::message_t frame(size);
+  e.SerializeWithCachedSizesToArray(static_cast<std::uint8_t*>(frame.data()));
   try {
     const auto flags = dontWait ? zmq::send_flags::dontwait : zmq::send_flags::none;
     if (kind_ == Kind::Router) {
       if (!socket_->send(zmq::buffer(to), zmq::send_flags::sndmore | flags))
         throw zmq::error_t();  // EAGAIN: the peer's queue is full
     }
-    if (!socket_->send(zmq::buffer(buffer_), flags)) throw zmq::error_t();
+    if (!socket_->send(frame, flags)) throw zmq::error_t();
   } catch (const zmq::error_t& err) {
     throw PeerError("cannot send " + bodyName(e) + (to.empty() ? "" : " to the " + to) + ": " +
                     err.what() + (kind_ == Kind::Router ? " (is it still connected?)" : ""));
   }
-  bytesSent_ += buffer_.size();
+  bytesSent_ += size;
   lastSend_ = std::chrono::steady_clock::now();
 }
 
