@@ -13,6 +13,12 @@ endif()
 
 option(SPHDEM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SPHDEM_NATIVE "Tune for this machine's CPU (-march=native)" OFF)
+# scripts/sanitize.sh: the whole project under sanitizers, e.g. "address,undefined". Any
+# finding aborts the program (no recovery), so a test that triggers one fails.
+set(SPHDEM_SANITIZE "" CACHE STRING "Build everything with -fsanitize=<list> (empty: off)")
+# scripts/fuzz.sh: libFuzzer targets in fuzz/ (clang only); everything is built with
+# -fsanitize=fuzzer-no-link,address,undefined so the fuzzer sees coverage in our libraries.
+option(SPHDEM_FUZZ "Build the libFuzzer targets (clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -20,6 +26,20 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 if(SPHDEM_NATIVE)
   add_compile_options(-march=native)
+endif()
+if(SPHDEM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SPHDEM_FUZZ needs clang (libFuzzer): CXX=clang++ CC=clang cmake ...")
+  endif()
+  if(NOT SPHDEM_SANITIZE)
+    set(SPHDEM_SANITIZE "address,undefined")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(SPHDEM_SANITIZE)
+  add_compile_options(-fsanitize=${SPHDEM_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${SPHDEM_SANITIZE} -fno-sanitize-recover=all)
 endif()
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)
@@ -47,3 +67,6 @@ if(SPHDEM_BUILD_TESTS)
 endif()
 # The Python participant: its protocol code generated at build time, and (with tests) its tests.
 add_subdirectory(python)
+if(SPHDEM_FUZZ)
+  add_subdirectory(fuzz)
+endif()
