@@ -199,12 +199,36 @@ bool Solver::bondedIntact(std::int32_t i, std::int32_t j) const {
 void Solver::rebuildContacts() {
   const std::size_t n = p_.size();
   double rmax = 0;
+  double xmin = 0, xmax = 0, ymin = 0, ymax = 0;
   for (std::size_t i = 0; i < n; ++i) {
     scratchX_[i] = p_.x(i);
     scratchY_[i] = p_.y(i);
     rmax = std::max(rmax, p_.radius[i]);
+    xmin = i ? std::min(xmin, scratchX_[i]) : scratchX_[i];
+    xmax = i ? std::max(xmax, scratchX_[i]) : scratchX_[i];
+    ymin = i ? std::min(ymin, scratchY_[i]) : scratchY_[i];
+    ymax = i ? std::max(ymax, scratchY_[i]) : scratchY_[i];
   }
-  grid_->build(scratchX_, scratchY_, 2.0 * rmax + skin_);
+  // A particle flung absurdly far (a peer's huge force, a blow-up) would ask the cell grid for
+  // more cells than memory holds (or overflow its int indices): stop and name it instead.
+  const double cell = 2.0 * rmax + skin_;
+  const double cells = (std::floor((xmax - xmin) / cell) + 1) * (std::floor((ymax - ymin) / cell) + 1);
+  if (n > 0 && !(cells <= 16.0 * static_cast<double>(n) + 1e6)) {
+    const double cx = 0.5 * (xmin + xmax), cy = 0.5 * (ymin + ymax);
+    std::size_t far = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (!(std::hypot(scratchX_[i] - cx, scratchY_[i] - cy) <=
+            std::hypot(scratchX_[far] - cx, scratchY_[far] - cy)))
+        far = i;
+    std::ostringstream m;
+    m << "solid: particle " << p_.id[far] << " is at (" << scratchX_[far] << ", "
+      << scratchY_[far] << ") m at step " << steps_ << " (t = " << time_ << " s): the particles "
+      << "span [" << xmin << ", " << xmax << "] x [" << ymin << ", " << ymax
+      << "] m, a contact grid of " << cells << " cells; it was flung away (non-finite or huge "
+      << "external forces, or a time step too large)";
+    throw NumericalError(m.str());
+  }
+  grid_->build(scratchX_, scratchY_, cell);
   newA_.clear();
   newB_.clear();
   newShear_.clear();

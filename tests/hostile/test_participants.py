@@ -193,6 +193,13 @@ class FakeCouplerTest(unittest.TestCase):
         self.solid_gets(lambda ids: forces_fields(ids=ids, fy=[0.0] * (len(ids) - 1)),
                         "field 'fy' has ")
 
+    def test_solid_stops_on_finite_but_huge_forces(self):
+        # 1e300 N passes the finiteness check; it flings the discs 1e280 m away within a step.
+        # The solid names the particle before its contact grid asks for 1e570 cells.
+        out = self.solid_gets(lambda ids: forces_fields(ids=ids, fx=[1e300] * len(ids)),
+                              "it was flung away (non-finite or huge external forces")
+        self.assertRegex(out, r"solid: particle \d+ is at \(")
+
     def test_solid_refuses_forces_out_of_order(self):
         self.solid_gets(lambda ids: forces_fields(window=7, ids=ids),
                         "InterfaceForces from the coupler: window 7, expected 0")
