@@ -5,6 +5,7 @@ add_library(sphdem_common
   config/CaseFile.cpp
   config/CaseSettings.cpp
   config/CouplingSettings.cpp
+  checkpoint/StateArchive.cpp
   output/SeriesWriter.cpp
   output/FrameWriter.cpp
   Progress.cpp

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include "Checkpoints.hpp"
 #include "Coupler.hpp"
 #include "Replay.hpp"
 #include "common/Error.hpp"
@@ -19,7 +20,7 @@ int main(int argc, char** argv) {
   std::string casePath, outDir, logLevel = "info";
   bool reference = false;
   std::string replayPath, replayFor;
-  bool warnOnly = false;
+  bool warnOnly = false, restart = false;
   double tolerance = 0, timeoutOverride = 0, connectTimeoutOverride = 0;
   app.add_option("case", casePath, "Case file (TOML) with [case], [coupling], [output]");
   app.add_option("--out", outDir, "Run directory (overrides [output] directory)");
@@ -35,6 +36,9 @@ int main(int argc, char** argv) {
   app.add_option("--tolerance", tolerance,
                  "With --replay: relative tolerance of the comparison (default 0: bitwise)")
       ->check(CLI::NonNegativeNumber);
+  app.add_flag("--restart", restart,
+               "Continue the run in --out from its latest checkpoint (run directory's "
+               "checkpoints/latest; needs [coupling] checkpoint_interval)");
   app.add_option("--timeout", timeoutOverride,
                  "Override [coupling] timeout (s); also told to the participants (debugging)")
       ->check(CLI::PositiveNumber);
@@ -108,6 +112,19 @@ int main(int argc, char** argv) {
     }
     o.recordPath = runDir + "/coupling.h5";
     o.recordMessages = coupling.recordMessages;
+    o.checkpointDir = runDir + "/checkpoints";
+    o.checkpointEvery = config::checkpointEveryWindows(coupling);
+    if (restart) {
+      auto latest = coupling::readLatestCheckpoint(o.checkpointDir, o.caseHash);
+      if (!latest)
+        throw UserError("coupler: --restart, but " + o.checkpointDir +
+                        "/latest does not exist: no checkpoint was completed in this run "
+                        "directory (is [coupling] checkpoint_interval set?)");
+      o.restartWindow = latest->window;
+      o.restartLargestResidual = latest->largestResidual;
+      spdlog::info("restart from the checkpoint of window {} (t = {} s) in {}", latest->window,
+                   latest->time, o.checkpointDir);
+    }
     coupling::Coupler coupler(o);
     Progress progress("coupler", caseSettings.endTime);
     coupler.onWindow([&](const coupling::WindowRecord& w) {

@@ -6,6 +6,7 @@ add_library(fluid_sph_lib
   Geometry.cpp
   NeighbourList.cpp
   FluidSolver.cpp
+  FluidCheckpoint.cpp
   FluidRun.cpp
   CoupledRun.cpp)
 target_include_directories(fluid_sph_lib PUBLIC ${PROJECT_SOURCE_DIR})

@@ -9,6 +9,7 @@
 
 #include "CaseParticipant.hpp"
 #include "common/Error.hpp"
+#include "common/checkpoint/StateArchive.hpp"
 #include "common/Progress.hpp"
 #include "common/config/CaseFile.hpp"
 #include "common/config/CaseSettings.hpp"
@@ -31,17 +32,46 @@ RunResult runCoupled(const std::string& path, const RunOptions& options) {
                solver.particles().count(Kind::Fluid), solver.particles().count(Kind::Boundary),
                fp.spacing, fp.h(), solver.eos().soundSpeed());
 
-  coupling::Participant participant(
-      coupling::participantOptions(file, coupling::Role::Fluid, "fluid_sph", dir));
-  auto writer = openFrameWriter(dir, fc, solver);
+  auto participantOptions =
+      coupling::participantOptions(file, coupling::Role::Fluid, "fluid_sph", dir);
+  participantOptions.supportsCheckpoints = true;
+  coupling::Participant participant(participantOptions);
+  std::unique_ptr<output::FrameWriter> writer;
   output::PeriodicSchedule frames(os.frameInterval), probes(fp.probeInterval);
   Progress progress("fluid", cs.endTime);
   double maxFluct = 0;
   coupling::InterfaceState state;
   coupling::InterfaceForces forces;
+  // A checkpoint at a window start (before its InterfaceState): the solver and the loop's state.
+  auto saveCheckpoint = [&] {
+    checkpoint::StateArchive a;
+    solver.saveState(a);
+    a.put("run.frames_next", frames.next());
+    a.put("run.probes_next", probes.next());
+    a.put("run.frames_written", static_cast<long long>(writer ? writer->frameCount() : 0));
+    a.put("run.max_density_fluctuation", maxFluct);
+    a.write(participant.checkpointPath());
+    participant.checkpointWritten();
+  };
   try {
     participant.initialize();
+    if (participant.isRestart()) {
+      const auto a = checkpoint::StateArchive::read(participant.restartPath());
+      solver.restoreState(a);
+      frames.resumeAt(a.getDouble("run.frames_next"));
+      probes.resumeAt(a.getDouble("run.probes_next"));
+      maxFluct = a.getDouble("run.max_density_fluctuation");
+      if (os.enabled)
+        writer = std::make_unique<output::FrameWriter>(
+            dir + "/fluid.h5",
+            output::FrameWriter::Resume{static_cast<int>(a.getInteger("run.frames_written"))});
+      spdlog::info("fluid (coupled): restarted from {} at t = {} s (step {})",
+                   participant.restartPath(), solver.time(), solver.stepCount());
+    } else {
+      writer = openFrameWriter(dir, fc, solver);
+    }
     while (participant.isCouplingOngoing()) {
+      if (participant.isCheckpointDue()) saveCheckpoint();
       if (participant.isWindowStart()) {
         // 2. The solid's interface particles at t_n become the moving boundary particles.
         state = participant.readState();

@@ -46,6 +46,10 @@
 #include "fluid_sph/Viscosity_Morris1997.hpp"
 #include "fluid_sph/Xsph_Monaghan1989.hpp"
 
+namespace sphdem::checkpoint {
+class StateArchive;
+}
+
 namespace sphdem::fluid {
 
 /// The wall-particle mass factor (× ρ0 Δp²) for which a fluid particle resting on a flat wall of
@@ -108,6 +112,13 @@ class FluidSolver {
   std::array<double, 2> totalMomentum() const;
   /// Throws NumericalError if a fluid value is not finite or a particle left the domain.
   void checkState() const;
+
+  // ---- checkpoint (FluidCheckpoint.cpp) ----------------------------------------------------
+  /// Every member a later step reads that an earlier one wrote, so a solver built from the same
+  /// case and restored continues bit for bit. Keep FluidCheckpoint.cpp in step with the
+  /// members below. restoreState throws IoError on a checkpoint of another case.
+  void saveState(checkpoint::StateArchive& archive) const;
+  void restoreState(const checkpoint::StateArchive& archive);
 
  private:
   void initialise();

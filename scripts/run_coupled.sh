@@ -1,19 +1,23 @@
 #!/usr/bin/env bash
 # Launches a coupled run: the coupler, fluid_sph and solid_dem on one case file.
 #
-#   scripts/run_coupled.sh CASE.toml [--out DIR] [--threads N] [--build DIR] [-- extra args]
-#       [--debug solid|fluid [--debugger "gdb --args"]] [--manual solid|fluid]
+#   scripts/run_coupled.sh CASE.toml [--out DIR] [--threads N] [--build DIR] [--restart]
+#       [--debug solid|fluid [--debugger "gdb --args"]] [--manual solid|fluid] [-- extra args]
 #
 # Each program's log goes to DIR/<program>.log (DIR defaults to runs/<case file name>). The
 # coupler's progress is shown while it runs. If any of the three exits non-zero the others are
-# stopped, the failing one is named with the tail of its log, and the script exits non-zero.
+# stop by themselves (each names the dead or failed peer in its log; they are killed only if
+# still running $SPHDEM_STOP_GRACE s later, default 10), the failing one is named with the tail
+# of its log, and the script exits non-zero. DIR/pids lists the three process ids.
+# --restart continues the run in DIR from its latest checkpoint ([coupling] checkpoint_interval);
+# the frames and records written after that checkpoint are replaced.
 # --debug SIDE runs that side under the debugger in the foreground, the others in the
 # background; --manual SIDE starts the others and prints the command to start SIDE by hand.
 # Both run on DIR/case_debug.toml, the case with [coupling] timeout and connect_timeout set to
 # $SPHDEM_DEBUG_TIMEOUT (default 86400 s), so a side stopped at a breakpoint is not taken for dead.
 set -uo pipefail
 
-usage() { sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 [ $# -ge 1 ] || usage
 case_file=$1; shift
 [ -f "$case_file" ] || { echo "run_coupled: case file '$case_file' not found" >&2; exit 2; }
@@ -24,6 +28,7 @@ threads=${OMP_NUM_THREADS:-1}
 extra=()
 debug_side=""
 manual_side=""
+restart=()
 debugger="gdb --args"
 while [ $# -gt 0 ]; do
   case $1 in
@@ -33,6 +38,7 @@ while [ $# -gt 0 ]; do
     --debug) debug_side=$2; shift 2 ;;
     --manual) manual_side=$2; shift 2 ;;
     --debugger) debugger=$2; shift 2 ;;
+    --restart) restart=(--restart); shift ;;
     --) shift; extra=("$@"); break ;;
     -h|--help) usage ;;
     *) echo "run_coupled: unknown option '$1'" >&2; usage ;;
@@ -103,11 +109,33 @@ stop_all() {
   for n in "${!pid_of[@]}"; do kill -9 "${pid_of[$n]}" 2>/dev/null; done
 }
 trap 'echo "run_coupled: interrupted, stopping all" >&2; stop_all; exit 130' INT TERM
+# After a failure the others stop by themselves (deadlines, Stop): give them the time, then
+# kill what is left and say so.
+stop_after_grace() {
+  local grace=${SPHDEM_STOP_GRACE:-10} waited=0
+  while [ "$waited" -lt $((grace * 10)) ]; do
+    local alive=0
+    for n in "${!pid_of[@]}"; do kill -0 "${pid_of[$n]}" 2>/dev/null && alive=1; done
+    [ $alive -eq 0 ] && return
+    sleep 0.1
+    waited=$((waited + 1))
+  done
+  for n in "${!pid_of[@]}"; do
+    kill -0 "${pid_of[$n]}" 2>/dev/null &&
+      echo "run_coupled: the $n did not stop within ${grace} s of the failure; killing it" >&2
+  done
+  stop_all
+}
 
 t0=$(date +%s%N)
 status=0
 failed=""
-start coupler "$build/coupler/coupler" "$case_file" --out "$out" "${extra[@]}"
+if [ ${#restart[@]} -gt 0 ] && [ ! -f "$out/checkpoints/latest" ]; then
+  echo "run_coupled: --restart, but $out/checkpoints/latest does not exist: no checkpoint was" \
+       "completed in $out (set [coupling] checkpoint_interval)" >&2
+  exit 2
+fi
+start coupler "$build/coupler/coupler" "$case_file" --out "$out" "${restart[@]}" "${extra[@]}"
 start fluid "$build/fluid_sph/fluid_sph" "$case_file" --coupled --out "$out" --threads "$threads" "${extra[@]}"
 if [ "$solid_program" = lammps ]; then
   start solid env SPHDEM_PROTO_PYTHON="$build/python/generated" /usr/bin/python3 \
@@ -115,6 +143,7 @@ if [ "$solid_program" = lammps ]; then
 else
   start solid "$build/solid_dem/solid_dem" "$case_file" --coupled --out "$out" --threads "$threads" "${extra[@]}"
 fi
+for n in coupler fluid solid; do echo "$n=${pid_of[$n]:-}"; done >"$out/pids"
 echo "run_coupled: coupler ${pid_of[coupler]}, fluid ${pid_of[fluid]:-(${debug_side:+debugger}${manual_side:+by hand})}, solid ${pid_of[solid]:-(${debug_side:+debugger}${manual_side:+by hand})}; logs in $out/"
 if [ -n "$debug_side" ]; then
   eval "dbg=($debugger)"  # the user's words, quotes honoured
@@ -155,7 +184,7 @@ while [ $remaining -gt 0 ]; do
       rc=$?
       unset "pid_of[$n]"
       remaining=$((remaining - 1))
-      if [ $rc -ne 0 ] && [ -z "$failed" ]; then failed=$n; status=$rc; sleep 2; stop_all; fi
+      if [ $rc -ne 0 ] && [ -z "$failed" ]; then failed=$n; status=$rc; stop_after_grace; fi
     done
     continue
   fi
@@ -164,14 +193,17 @@ while [ $remaining -gt 0 ]; do
   unset "pid_of[$name]"
   if [ $rc -ne 0 ] && [ -z "$failed" ]; then
     failed=$name; status=$rc
-    sleep 2  # let the others report the failure themselves before they are stopped
-    stop_all
+    stop_after_grace
   fi
 done
 kill $tail_pid 2>/dev/null; wait $tail_pid 2>/dev/null
 wall=$(awk -v a="$t0" -v b="$(date +%s%N)" 'BEGIN{printf "%.1f", (b-a)/1e9}')
 if [ -n "$failed" ]; then
-  echo "run_coupled: $failed FAILED (exit $status). Last lines of $out/$failed.out:" >&2
+  if [ "$status" -gt 128 ]; then
+    echo "run_coupled: the $failed was killed by signal $((status - 128)) (exit $status). Last lines of $out/$failed.out:" >&2
+  else
+    echo "run_coupled: $failed FAILED (exit $status). Last lines of $out/$failed.out:" >&2
+  fi
   tail -n 15 "$out/$failed.out" >&2
   exit $status
 fi

@@ -4,6 +4,7 @@ add_library(solid_dem_lib
   config/SolidConfig.cpp
   geometry/HexPacking.cpp
   solver/Solver.cpp
+  solver/SolverCheckpoint.cpp
   solver/StandaloneRun.cpp
   output/SolidWriter.cpp
   coupled/CoupledRun.cpp)

@@ -1,5 +1,7 @@
 #include "common/config/CouplingSettings.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 namespace sphdem::config {
@@ -18,6 +20,9 @@ void declare(Schema& s, CouplingSettings& c) {
       "Interval of the heartbeats each side sends while it computes or waits (< timeout)");
   s.real("connect_timeout", c.connectTimeout).unit("s").positive().doc(
       "Deadline for both participants to connect and say Hello at start-up");
+  s.real("checkpoint_interval", c.checkpointInterval).unit("s").min(0).doc(
+      "Simulated time between checkpoints of the whole stack, rounded to whole windows; 0 = "
+      "none. scripts/run_coupled.sh --restart continues from the latest");
   s.boolean("record_messages", c.recordMessages).doc(
       "Record every interface message in coupling.h5 (for replay)");
   s.choice("fluid_program", c.fluidProgram, {"fluid_sph"})
@@ -30,6 +35,11 @@ void declare(Schema& s, CouplingSettings& c) {
 std::string resolveEndpoint(const CouplingSettings& c, const std::string& runDirectory) {
   if (c.endpoint != "ipc") return c.endpoint;
   return "ipc://" + std::filesystem::absolute(runDirectory + "/coupler.ipc").string();
+}
+
+std::uint64_t checkpointEveryWindows(const CouplingSettings& c) {
+  if (!(c.checkpointInterval > 0)) return 0;
+  return static_cast<std::uint64_t>(std::max(1.0, std::round(c.checkpointInterval / c.window)));
 }
 
 }  // namespace sphdem::config

@@ -73,6 +73,75 @@ FrameWriter::FrameWriter(std::string h5Path) : h5Path_(std::move(h5Path)) {
   writeXdmf();
 }
 
+FrameWriter::FrameWriter(std::string h5Path, Resume resume) : h5Path_(std::move(h5Path)) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  file_ = H5Fopen(h5Path_.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (file_ < 0)
+    throw IoError(h5Path_ + ": cannot reopen the output file to continue it (missing, or "
+                  "damaged by the interruption?)");
+  for (int k = 0; k < resume.keepFrames; ++k) frames_.push_back(readFrameInfo(k));
+  // Frames past the checkpoint were written by the interrupted run: the restart writes them anew.
+  for (int k = resume.keepFrames;; ++k) {
+    const std::string path = "/frames/" + frameName(k);
+    if (H5Lexists(file_, path.c_str(), H5P_DEFAULT) <= 0) break;
+    if (H5Ldelete(file_, path.c_str(), H5P_DEFAULT) < 0)
+      throw IoError(h5Path_ + ": cannot remove " + path + " (written after the checkpoint)");
+  }
+  frameCount_ = resume.keepFrames;
+  H5Fflush(file_, H5F_SCOPE_GLOBAL);
+  writeXdmf();
+}
+
+namespace {
+struct FieldScan {
+  hid_t group;
+  std::vector<std::string> names;
+};
+herr_t collectName(hid_t, const char* name, const H5L_info_t*, void* data) {
+  static_cast<FieldScan*>(data)->names.emplace_back(name);
+  return 0;
+}
+}  // namespace
+
+FrameWriter::FrameInfo FrameWriter::readFrameInfo(int index) const {
+  const std::string path = "/frames/" + frameName(index);
+  hid_t g = H5Gopen2(file_, path.c_str(), H5P_DEFAULT);
+  if (g < 0)
+    throw IoError(h5Path_ + ": has no frame " + path + " to keep (the checkpoint expects " +
+                  "at least " + std::to_string(index + 1) + " frames)");
+  FrameInfo info{};
+  double t = 0;
+  hid_t a = H5Aopen(g, "time", H5P_DEFAULT);
+  if (a >= 0) {
+    H5Aread(a, H5T_NATIVE_DOUBLE, &t);
+    H5Aclose(a);
+  }
+  info.time = t;
+  FieldScan scan{g, {}};
+  H5Literate(g, H5_INDEX_NAME, H5_ITER_INC, nullptr, collectName, &scan);
+  for (const auto& name : scan.names) {
+    hid_t ds = H5Dopen2(g, name.c_str(), H5P_DEFAULT);
+    if (ds < 0) continue;
+    hid_t space = H5Dget_space(ds);
+    hsize_t dims[2] = {0, 1};
+    const int rank = H5Sget_simple_extent_dims(space, dims, nullptr);
+    hid_t type = H5Dget_type(ds);
+    const bool isInt = H5Tget_class(type) == H5T_INTEGER;
+    const int bytes = static_cast<int>(H5Tget_size(type));
+    H5Tclose(type);
+    H5Sclose(space);
+    H5Dclose(ds);
+    const auto rows = static_cast<std::size_t>(dims[0]);
+    if (name == "position") info.particles = rows;
+    else if (name == "bonds") info.bonds = rows;
+    else
+      info.fields.push_back({name, rank == 2 ? static_cast<int>(dims[1]) : 1, isInt ? bytes : 0,
+                             name.rfind("bond_", 0) == 0});
+  }
+  H5Gclose(g);
+  return info;
+}
+
 FrameWriter::~FrameWriter() {
   if (group_ >= 0) H5Gclose(group_);
   if (file_ >= 0) H5Fclose(file_);

@@ -19,6 +19,13 @@ class FrameWriter {
   /// Creates (truncates) `h5Path` and writes its XDMF beside it (same name, `.xmf`).
   /// Throws IoError naming the path if it cannot be created.
   explicit FrameWriter(std::string h5Path);
+  /// Restart: reopens `h5Path` (written by this class), keeps its first `keepFrames` frames,
+  /// removes any later ones (written after the checkpoint) and carries on numbering from there.
+  /// Throws IoError if the file cannot be opened or has fewer frames.
+  struct Resume {
+    int keepFrames;
+  };
+  FrameWriter(std::string h5Path, Resume resume);
   ~FrameWriter();
   FrameWriter(const FrameWriter&) = delete;
   FrameWriter& operator=(const FrameWriter&) = delete;
@@ -59,6 +66,7 @@ class FrameWriter {
     std::vector<Field> fields;
   };
   void writeXdmf() const;
+  FrameInfo readFrameInfo(int index) const;
   std::int64_t group_ = -1;
   std::int64_t file_ = -1;
   std::string h5Path_;

@@ -17,6 +17,9 @@ class PeriodicSchedule {
     return true;
   }
   double interval() const { return interval_; }
+  /// The schedule's position (the index of the next due multiple), for checkpoints.
+  double next() const { return next_; }
+  void resumeAt(double next) { next_ = next; }
 
  private:
   double interval_;

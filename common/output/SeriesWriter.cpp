@@ -22,6 +22,7 @@ void makeParents(hid_t file, const std::string& path) {
 void write1d(hid_t file, const std::string& path, hid_t memType, hid_t fileType,
              const void* data, std::size_t n, const std::string& fileName) {
   makeParents(file, path);
+  if (H5Lexists(file, path.c_str(), H5P_DEFAULT) > 0) H5Ldelete(file, path.c_str(), H5P_DEFAULT);
   hsize_t dims[1] = {n};
   hid_t space = H5Screate_simple(1, dims, nullptr);
   hid_t ds = H5Dcreate2(file, path.c_str(), fileType, space, H5P_DEFAULT, H5P_DEFAULT,
@@ -57,6 +58,31 @@ SeriesWriter::SeriesWriter(std::string h5Path, std::string group,
     if (ds < 0) throw IoError(path_ + ": cannot create dataset " + c);
     datasets_.push_back(ds);
   }
+  H5Fflush(file_, H5F_SCOPE_GLOBAL);
+}
+
+SeriesWriter::SeriesWriter(std::string h5Path, std::string group, std::vector<std::string> columns,
+                           Resume resume)
+    : path_(std::move(h5Path)), columns_(std::move(columns)) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  file_ = H5Fopen(path_.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (file_ < 0) throw IoError(path_ + ": cannot reopen the file to continue it (missing, or not HDF5?)");
+  group_ = H5Gopen2(file_, ("/" + group).c_str(), H5P_DEFAULT);
+  if (group_ < 0) throw IoError(path_ + ": has no group /" + group + " to continue");
+  for (const auto& c : columns_) {
+    hid_t ds = H5Dopen2(group_, c.c_str(), H5P_DEFAULT);
+    if (ds < 0) throw IoError(path_ + ": has no column /" + group + "/" + c + " to continue");
+    datasets_.push_back(ds);
+    hid_t space = H5Dget_space(ds);
+    const hssize_t n = H5Sget_simple_extent_npoints(space);
+    H5Sclose(space);
+    if (n < 0 || static_cast<std::size_t>(n) < resume.keepRows)
+      throw IoError(path_ + ": /" + group + "/" + c + " has " + std::to_string(n) +
+                    " rows, fewer than the " + std::to_string(resume.keepRows) + " to keep");
+    hsize_t keep[1] = {resume.keepRows};
+    if (H5Dset_extent(ds, keep) < 0) throw IoError(path_ + ": cannot cut /" + group + "/" + c);
+  }
+  rows_ = resume.keepRows;
   H5Fflush(file_, H5F_SCOPE_GLOBAL);
 }
 

@@ -10,6 +10,13 @@ class SeriesWriter {
  public:
   /// Creates (truncates) `h5Path` with group `group` holding one 1-D dataset per column.
   SeriesWriter(std::string h5Path, std::string group, std::vector<std::string> columns);
+  /// Restart: reopens the existing `h5Path` written by this class and keeps its first
+  /// `keepRows` rows (the rest, written after the checkpoint, are cut off). Throws IoError if the
+  /// file, the group or a column is missing, or holds fewer rows.
+  struct Resume {
+    std::size_t keepRows;
+  };
+  SeriesWriter(std::string h5Path, std::string group, std::vector<std::string> columns, Resume resume);
   ~SeriesWriter();
   SeriesWriter(const SeriesWriter&) = delete;
   SeriesWriter& operator=(const SeriesWriter&) = delete;

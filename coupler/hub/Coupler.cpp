@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include "Channel.hpp"
+#include "Checkpoints.hpp"
 #include "ExchangeRecord.hpp"
 #include "Messages.hpp"
 #include "Protocol.hpp"
@@ -56,18 +57,30 @@ void Coupler::receiveFrom(const std::string& from, int expected, const char* wha
   const auto slice = std::chrono::milliseconds(
       std::max(1LL, static_cast<long long>(std::llround(options_.heartbeatSeconds * 1000.0))));
   auto deadline = Clock::now() + timeout;
+  if (from == "solid" && pendingSolid_) {  // sent ahead while we waited for the fluid
+    v1::Envelope e = std::move(*pendingSolid_);
+    pendingSolid_.reset();
+    if (static_cast<int>(e.body_case()) != expected)
+      throw CouplingError("coupler: expected " + std::string(what) + " from the solid, got " +
+                          bodyName(e) + " (messages out of order)");
+    *envelope = std::move(e);
+    return;
+  }
   for (;;) {
     auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
     if (left.count() <= 0)
       throw PeerError("coupler: no " + std::string(what) + " from the " + from + " (" +
                       (from == "fluid" ? fluidName_ : solidName_) + ") and no heartbeat within " +
                       formatSeconds(options_.timeoutSeconds) + " s: it is dead or hung");
-    // Wait in heartbeat slices; after each, tell the side that waits for us that the coupler
-    // is alive (a send that fails means that side's connection is gone). The side we wait for
-    // is busy: it sends heartbeats itself, and must not be flooded.
+    // Wait in heartbeat slices; after each, tell both sides the coupler is alive: the one that
+    // waits for us, and the one we wait for, which looks for them (and for a Stop) once per
+    // heartbeat interval while it computes, so a dead coupler stops it within the timeout.
+    // A send that fails means that side's connection is gone.
     auto r = channel_->receive(std::min(left, slice));
-    if (heartbeatOther && channel_->secondsSinceSend() >= options_.heartbeatSeconds)
+    if (heartbeatOther && channel_->secondsSinceSend() >= options_.heartbeatSeconds) {
       sendHeartbeat(from == "fluid" ? "solid" : "fluid");
+      sendHeartbeat(from);
+    }
     if (!r) continue;
     auto& e = r->envelope;
     if (e.protocol_version() != kProtocolVersion)
@@ -100,6 +113,16 @@ void Coupler::sendHeartbeat(const std::string& peer) {
   } catch (const PeerError&) {
     throw PeerError("coupler: lost the connection to the " + peer + " (" +
                     (peer == "fluid" ? fluidName_ : solidName_) + "): it exited or was killed");
+  }
+}
+
+void Coupler::sendTo(const std::string& peer, v1::Envelope& e) {
+  try {
+    channel_->send(e, peer);
+  } catch (const PeerError& err) {
+    throw PeerError("coupler: lost the connection to the " + peer + " (" +
+                    (peer == "fluid" ? fluidName_ : solidName_) +
+                    "): it exited or was killed (" + err.what() + ")");
   }
 }
 
@@ -145,13 +168,31 @@ void Coupler::handshake() {
     if (h.case_hash() != options_.caseHash)
       refuse("case hash " + h.case_hash() + " differs from the coupler's " + options_.caseHash +
              ": the participants must be started with the same case file");
+    (role == "fluid" ? fluidCheckpoints_ : solidCheckpoints_) = h.supports_checkpoints();
     (role == "fluid" ? seenFluid : seenSolid) = true;
     (role == "fluid" ? fluidName_ : solidName_) = h.participant();
     spdlog::info("{} connected as the {} ({})", h.participant(), role, h.program());
   }
+  const bool both = fluidCheckpoints_ && solidCheckpoints_;
+  if (options_.restartWindow > 0 && !both) {
+    const std::string why = std::string("a restart needs both sides to load checkpoints; the ") +
+                            (!fluidCheckpoints_ ? "fluid (" + fluidName_ + ")" : "solid (" + solidName_ + ")") +
+                            " cannot";
+    stopAll(why);
+    throw CouplingError("coupler: " + why);
+  }
+  checkpointEvery_ = options_.checkpointEvery;
+  if (checkpointEvery_ > 0 && !both) {
+    spdlog::warn("checkpoints are off: the {} ({}) cannot write them",
+                 !fluidCheckpoints_ ? "fluid" : "solid", !fluidCheckpoints_ ? fluidName_ : solidName_);
+    checkpointEvery_ = 0;
+  }
   for (const char* peer : {"fluid", "solid"}) {
     v1::Envelope e;
     auto* w = e.mutable_welcome();
+    w->set_checkpoint_every(checkpointEvery_);
+    if (checkpointEvery_ > 0 || options_.restartWindow > 0) w->set_checkpoint_dir(options_.checkpointDir);
+    w->set_restart_window(options_.restartWindow);
     w->set_window_size(options_.windowSize);
     w->set_start_time(options_.startTime);
     w->set_end_time(options_.endTime);
@@ -163,7 +204,74 @@ void Coupler::handshake() {
   }
 }
 
+bool Coupler::checkpointDue(std::uint64_t n) const {
+  return checkpointEvery_ > 0 && n > 0 && n % checkpointEvery_ == 0 && n != options_.restartWindow;
+}
+
+void Coupler::awaitCheckpoints(std::uint64_t n) {
+  // The fluid saves right after its forces of window n-1, the solid after computing that
+  // window, so the fluid's CheckpointDone usually comes first, but either order is fine. The
+  // solid's InterfaceState follows its CheckpointDone at once: keep it for runWindow.
+  bool done[2] = {false, false};  // fluid, solid
+  const auto timeout = std::chrono::milliseconds(
+      static_cast<long long>(std::llround(options_.timeoutSeconds * 1000.0)));
+  const auto slice = std::chrono::milliseconds(
+      std::max(1LL, static_cast<long long>(std::llround(options_.heartbeatSeconds * 1000.0))));
+  auto deadline = Clock::now() + timeout;
+  while (!(done[0] && done[1])) {
+    auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+    if (left.count() <= 0)
+      throw PeerError(std::string("coupler: no CheckpointDone of window ") + std::to_string(n) +
+                      " from the " + (!done[0] ? "fluid (" + fluidName_ + ")" : "solid (" + solidName_ + ")") +
+                      " within " + formatSeconds(options_.timeoutSeconds) + " s: it is dead or hung");
+    auto r = channel_->receive(std::min(left, slice));
+    if (channel_->secondsSinceSend() >= options_.heartbeatSeconds) {
+      if (!done[0]) sendHeartbeat("fluid");
+      if (!done[1]) sendHeartbeat("solid");
+    }
+    if (!r) continue;
+    auto& e = r->envelope;
+    if (e.protocol_version() != kProtocolVersion)
+      throw CouplingError("coupler: the " + r->from + " sent protocol version " +
+                          std::to_string(e.protocol_version()) + ", expected " +
+                          std::to_string(kProtocolVersion));
+    if (e.body_case() == v1::Envelope::kError)
+      throw PeerError("coupler: the " + r->from + " (" + e.error().participant() +
+                      ") failed: " + e.error().reason());
+    if (r->from != "fluid" && r->from != "solid")
+      throw CouplingError("coupler: a message from an unknown peer '" + r->from + "'");
+    const int k = r->from == "fluid" ? 0 : 1;
+    if (e.body_case() == v1::Envelope::kHeartbeat) {
+      deadline = Clock::now() + timeout;
+      continue;
+    }
+    if (e.body_case() == v1::Envelope::kCheckpointDone && !done[k]) {
+      if (e.checkpoint_done().window() != n)
+        throw CouplingError("coupler: CheckpointDone from the " + r->from + " is for window " +
+                            std::to_string(e.checkpoint_done().window()) + ", expected " +
+                            std::to_string(n));
+      done[k] = true;
+      deadline = Clock::now() + timeout;
+      continue;
+    }
+    if (k == 1 && done[1] && e.body_case() == v1::Envelope::kState && !pendingSolid_) {
+      pendingSolid_ = std::make_unique<v1::Envelope>(std::move(e));
+      continue;
+    }
+    throw CouplingError("coupler: expected CheckpointDone of window " + std::to_string(n) +
+                        " from the " + r->from + ", got " + bodyName(e) + " (messages out of order)");
+  }
+  CouplerCheckpoint c;
+  c.window = n;
+  c.time = options_.startTime + static_cast<double>(n) * options_.windowSize;
+  c.largestResidual = largestResidual_;
+  c.caseHash = options_.caseHash;
+  writeCouplerCheckpoint(options_.checkpointDir, c);
+  spdlog::info("checkpoint of window {} (t = {} s) written", n, c.time);
+}
+
 void Coupler::runWindow(std::uint64_t n) {
+  if (checkpointDue(n)) awaitCheckpoints(n);
   v1::Envelope in;
   // 1. solid -> coupler: the interface state at t_n.
   receiveFrom("solid", v1::Envelope::kState, "InterfaceState", &in);
@@ -180,7 +288,7 @@ void Coupler::runWindow(std::uint64_t n) {
   validate(state_, "solid (" + solidName_ + ")");
   // 2. coupler -> fluid.
   in.mutable_state()->set_final_window(n + 1 == windows_);
-  channel_->send(in, "fluid");
+  sendTo("fluid", in);
   double relay = std::chrono::duration<double>(Clock::now() - relayStart).count();
   // 3. fluid -> coupler: window-averaged forces; the ids must be the state's.
   receiveFrom("fluid", v1::Envelope::kForces, "InterfaceForces", &in);
@@ -202,7 +310,7 @@ void Coupler::runWindow(std::uint64_t n) {
   largestResidual_ = std::max(largestResidual_, w.residual);
   // 4. coupler -> solid.
   in.mutable_forces()->set_final_window(n + 1 == windows_);
-  channel_->send(in, "solid");
+  sendTo("solid", in);
   relay += std::chrono::duration<double>(Clock::now() - relayStart).count();
   w.relaySeconds = relay;
   if (record_) record_->append(w, state_, forces_);
@@ -242,7 +350,8 @@ void Coupler::run() {
   try {
     channel_ = std::make_unique<Channel>(Channel::Kind::Router, options_.endpoint);
     if (!options_.recordPath.empty()) {
-      record_ = std::make_unique<ExchangeRecord>(options_.recordPath, options_.recordMessages);
+      record_ = std::make_unique<ExchangeRecord>(options_.recordPath, options_.recordMessages,
+                                                 options_.restartWindow);
       record_->setAttribute("case_hash", options_.caseHash);
       record_->setAttribute("window_size", options_.windowSize);
       record_->setAttribute("protocol_version", static_cast<double>(kProtocolVersion));
@@ -253,8 +362,15 @@ void Coupler::run() {
     }
     spdlog::info("coupler listening at {}: {} windows of {} s", options_.endpoint, windows_,
                  options_.windowSize);
+    if (options_.restartWindow >= windows_)
+      throw CouplingError("coupler: cannot restart at window " +
+                          std::to_string(options_.restartWindow) + " of " + std::to_string(windows_));
+    largestResidual_ = options_.restartLargestResidual;
     handshake();
-    for (std::uint64_t n = 0; n < windows_; ++n) runWindow(n);
+    if (options_.restartWindow > 0)
+      spdlog::info("restarting at window {} (t = {} s)", options_.restartWindow,
+                   options_.startTime + static_cast<double>(options_.restartWindow) * options_.windowSize);
+    for (std::uint64_t n = options_.restartWindow; n < windows_; ++n) runWindow(n);
     farewell();
     if (record_) record_->setAttribute("largest_residual", largestResidual_);
   } catch (const std::exception& e) {

@@ -9,6 +9,9 @@
 #include "InterfaceData.hpp"
 
 namespace sphdem::coupling {
+namespace v1 {
+class Envelope;
+}
 
 class Channel;
 class ExchangeRecord;
@@ -24,6 +27,14 @@ struct CouplerOptions {
   double connectTimeoutSeconds = 60; // both must say Hello within this
   std::string recordPath;    // coupling.h5; empty = no record
   bool recordMessages = false;
+  // Checkpoints: every `checkpointEvery` windows (0 = none) both sides save their state at
+  // the window start under checkpointDir/wNNNNNN/; once both confirm, the coupler writes
+  // coupler.json there and points checkpointDir/latest at it (see Checkpoints.hpp).
+  std::uint64_t checkpointEvery = 0;
+  std::string checkpointDir;
+  // A restart: begin at this window (its checkpoint must exist), the record truncated to it.
+  std::uint64_t restartWindow = 0;
+  double restartLargestResidual = 0;
 };
 
 /// Per-window figures, as recorded.
@@ -59,6 +70,11 @@ class Coupler {
                    bool heartbeatOther = true);
   void stopAll(const std::string& reason) noexcept;
   void sendHeartbeat(const std::string& peer);
+  /// Sends to a participant; a lost connection becomes a PeerError naming it.
+  void sendTo(const std::string& peer, v1::Envelope& e);
+  /// Both CheckpointDone messages of window n (either order), then coupler.json and `latest`.
+  void awaitCheckpoints(std::uint64_t n);
+  bool checkpointDue(std::uint64_t n) const;
 
   CouplerOptions options_;
   std::unique_ptr<Channel> channel_;
@@ -68,6 +84,11 @@ class Coupler {
   InterfaceState state_;
   InterfaceForces forces_;
   double largestResidual_ = 0;
+  bool fluidCheckpoints_ = false, solidCheckpoints_ = false;
+  std::uint64_t checkpointEvery_ = 0;  // as agreed at the handshake
+  // A message the solid sent ahead while we waited for the fluid (its InterfaceState after its
+  // CheckpointDone): taken by the next receiveFrom("solid").
+  std::unique_ptr<v1::Envelope> pendingSolid_;
   std::function<void(const WindowRecord&)> onWindow_;
 };
 

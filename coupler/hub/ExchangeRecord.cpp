@@ -6,13 +6,20 @@
 
 namespace sphdem::coupling {
 
-ExchangeRecord::ExchangeRecord(const std::string& path, bool recordMessages)
-    : series_(std::make_unique<output::SeriesWriter>(
-          path, "windows",
-          std::vector<std::string>{"window", "time", "interface_particles", "force_x", "force_y",
+namespace {
+std::unique_ptr<output::SeriesWriter> openSeries(const std::string& path, std::uint64_t resume) {
+  std::vector<std::string> columns{"window", "time", "interface_particles", "force_x", "force_y",
                                    "residual", "fluid_compute_s", "fluid_wait_s",
-                                   "solid_compute_s", "solid_wait_s", "coupler_relay_s"})),
-      recordMessages_(recordMessages) {
+                                   "solid_compute_s", "solid_wait_s", "coupler_relay_s"};
+  if (resume == 0) return std::make_unique<output::SeriesWriter>(path, "windows", columns);
+  return std::make_unique<output::SeriesWriter>(
+      path, "windows", columns, output::SeriesWriter::Resume{static_cast<std::size_t>(resume)});
+}
+}  // namespace
+
+ExchangeRecord::ExchangeRecord(const std::string& path, bool recordMessages,
+                               std::uint64_t resumeAtWindow)
+    : series_(openSeries(path, resumeAtWindow)), recordMessages_(recordMessages) {
   series_->setAttribute("record_messages", recordMessages ? 1.0 : 0.0);
 }
 

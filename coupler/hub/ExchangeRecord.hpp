@@ -14,7 +14,9 @@ namespace sphdem::coupling {
 
 class ExchangeRecord {
  public:
-  ExchangeRecord(const std::string& path, bool recordMessages);
+  /// resumeAtWindow > 0 (a restart): continue the existing record, keeping its first
+  /// resumeAtWindow windows.
+  ExchangeRecord(const std::string& path, bool recordMessages, std::uint64_t resumeAtWindow = 0);
   ~ExchangeRecord();
   void append(const WindowRecord& w, const InterfaceState& s, const InterfaceForces& f);
   void setAttribute(const std::string& name, double value);

@@ -1,6 +1,8 @@
 #include "Participant.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 
 #include "Channel.hpp"
 #include "Messages.hpp"
@@ -52,6 +54,7 @@ void Participant::receiveInto(void* out, int expectedBody, const char* what, dou
                       " behind it) is dead or hung" +
                       (expectedBody == v1::Envelope::kWelcome ? endpointDiagnosis(channel_->endpoint())
                                                               : std::string()));
+    lastHeard_ = Clock::now();
     auto& e = r->envelope;
     if (e.protocol_version() != kProtocolVersion)
       throw CouplingError("Participant '" + options_.name + "': the coupler speaks protocol " +
@@ -94,6 +97,7 @@ void Participant::initialize() {
   h->set_role(options_.role == Role::Fluid ? v1::ROLE_FLUID : v1::ROLE_SOLID);
   h->set_case_hash(options_.caseHash);
   h->set_program(options_.program);
+  h->set_supports_checkpoints(options_.supportsCheckpoints);
   channel_->send(hello);
   v1::Envelope welcome;
   receiveInto(&welcome, v1::Envelope::kWelcome, "Welcome", options_.connectTimeoutSeconds);
@@ -107,7 +111,22 @@ void Participant::initialize() {
   windows_ = w.windows();
   if (w.timeout_s() > 0) options_.timeoutSeconds = w.timeout_s();
   heartbeatSeconds_ = w.heartbeat_interval_s();
-  window_ = 0;
+  checkpointEvery_ = w.checkpoint_every();
+  checkpointDir_ = w.checkpoint_dir();
+  restartWindow_ = w.restart_window();
+  if ((checkpointEvery_ > 0 || restartWindow_ > 0) && !options_.supportsCheckpoints)
+    throw CouplingError("Participant '" + options_.name +
+                        "': the coupler asks for checkpoints or a restart, which this side "
+                        "said it does not support");
+  if (restartWindow_ >= w.windows())
+    throw CouplingError("Participant '" + options_.name + "': invalid Welcome: restart_window " +
+                        std::to_string(restartWindow_) + " is not below windows " +
+                        std::to_string(w.windows()));
+  if ((checkpointEvery_ > 0 || restartWindow_ > 0) && checkpointDir_.empty())
+    throw CouplingError("Participant '" + options_.name +
+                        "': invalid Welcome: checkpoints without a checkpoint_dir");
+  window_ = restartWindow_;
+  lastPoll_ = lastHeard_ = Clock::now();
   elapsedInWindow_ = 0;
   phase_ = Phase::WindowStart;
   noteExchange();
@@ -132,6 +151,7 @@ void Participant::writeState(const InterfaceState& state) {
   if (options_.role != Role::Solid)
     throw CouplingError("Participant '" + options_.name + "': writeState() is the solid's call");
   expectPhase(Phase::WindowStart, "writeState()");
+  expectNoCheckpointDue("writeState()");
   validate(state, std::string("local solid (") + options_.name + ")");
   v1::Envelope e;
   auto* m = e.mutable_state();
@@ -169,6 +189,7 @@ InterfaceState Participant::readState() {
   if (options_.role != Role::Fluid)
     throw CouplingError("Participant '" + options_.name + "': readState() is the fluid's call");
   expectPhase(Phase::WindowStart, "readState()");
+  expectNoCheckpointDue("readState()");
   v1::Envelope e;
   receiveInto(&e, v1::Envelope::kState, "InterfaceState", options_.timeoutSeconds);
   InterfaceState s;
@@ -221,6 +242,30 @@ void Participant::advance(double dt) {
     hb.mutable_heartbeat()->set_time(time());
     channel_->send(hb);
   }
+  // Dead is not slow: the coupler heartbeats us while we compute; drain what came (without
+  // waiting) and stop on a Stop/Error or when it has been silent past the timeout.
+  if (heartbeatSeconds_ > 0 && secondsSince(lastPoll_) >= heartbeatSeconds_) {
+    lastPoll_ = Clock::now();
+    while (auto r = channel_->receive(std::chrono::milliseconds(0))) {
+      lastHeard_ = Clock::now();
+      const auto& e = r->envelope;
+      if (e.body_case() == v1::Envelope::kStop)
+        throw PeerError("Participant '" + options_.name + "': the coupler stopped the run: " +
+                        e.stop().reason());
+      if (e.body_case() == v1::Envelope::kError)
+        throw CouplingError("Participant '" + options_.name + "': the coupler refused: " +
+                            e.error().reason());
+      if (e.body_case() != v1::Envelope::kHeartbeat)
+        throw CouplingError("Participant '" + options_.name + "': unexpected " + bodyName(e) +
+                            " from the coupler inside window " + std::to_string(window_) +
+                            " (only Heartbeat or Stop may come while a side computes)");
+    }
+    if (secondsSince(lastHeard_) > options_.timeoutSeconds)
+      throw PeerError("Participant '" + options_.name + "': nothing from the coupler at " +
+                      channel_->endpoint() + " for " + formatSeconds(options_.timeoutSeconds) +
+                      " s while computing window " + std::to_string(window_) +
+                      ": the coupler is dead or hung");
+  }
   if (elapsedInWindow_ >= windowSize_ * (1 - kWindowTolerance)) {
     elapsedInWindow_ = windowSize_;
     if (options_.role == Role::Fluid)
@@ -228,6 +273,59 @@ void Participant::advance(double dt) {
     else
       windowDone();
   }
+}
+
+std::string Participant::checkpointFile(std::uint64_t window) const {
+  char name[32];
+  std::snprintf(name, sizeof name, "/w%06llu/", static_cast<unsigned long long>(window));
+  return checkpointDir_ + name + roleName(options_.role) + ".h5";
+}
+
+std::string Participant::restartPath() const {
+  if (!isRestart())
+    throw CouplingError("Participant '" + options_.name + "': restartPath() on a fresh run");
+  return checkpointFile(restartWindow_);
+}
+
+bool Participant::isCheckpointDue() const {
+  return phase_ == Phase::WindowStart && checkpointEvery_ > 0 && window_ > 0 &&
+         window_ % checkpointEvery_ == 0 && window_ != restartWindow_ &&
+         checkpointSentFor_ != window_;
+}
+
+std::string Participant::checkpointPath() const {
+  if (!isCheckpointDue())
+    throw CouplingError("Participant '" + options_.name +
+                        "': checkpointPath() called when no checkpoint is due (window " +
+                        std::to_string(window_) + ")");
+  const std::string path = checkpointFile(window_);
+  std::error_code ec;
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
+  if (ec)
+    throw CouplingError("Participant '" + options_.name + "': cannot create the checkpoint "
+                        "directory of " + path + ": " + ec.message());
+  return path;
+}
+
+void Participant::checkpointWritten() {
+  if (!isCheckpointDue())
+    throw CouplingError("Participant '" + options_.name +
+                        "': checkpointWritten() called when no checkpoint is due (window " +
+                        std::to_string(window_) + ")");
+  v1::Envelope e;
+  auto* d = e.mutable_checkpoint_done();
+  d->set_participant(options_.name);
+  d->set_window(window_);
+  d->set_path(checkpointFile(window_));
+  channel_->send(e);
+  checkpointSentFor_ = window_;
+}
+
+void Participant::expectNoCheckpointDue(const char* call) const {
+  if (isCheckpointDue())
+    throw CouplingError("Participant '" + options_.name + "': " + call + " at window " +
+                        std::to_string(window_) + ", where a checkpoint is due: save it and "
+                        "call checkpointWritten() first");
 }
 
 void Participant::finalize() {

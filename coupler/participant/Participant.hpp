@@ -41,6 +41,9 @@ struct ParticipantOptions {
   double connectTimeoutSeconds = 60;  // deadline for the Welcome (the coupler may wait for
                                       // the other participant to start)
   std::string program = "sphdem";
+  /// This side can save and load checkpoints (isCheckpointDue()/checkpointWritten(),
+  /// isRestart()/restartPath()); the coupler schedules them only if both sides can.
+  bool supportsCheckpoints = false;
 };
 
 /// Compute and wait time, as measured by the participant.
@@ -80,8 +83,25 @@ class Participant {
   InterfaceState readState();
   /// Fluid: sends the window-averaged forces, in the ids and order of readState().
   void writeForces(const InterfaceForces& forces);
-  /// Moves time on by dt (at most maxTimeStepSize()).
+  /// Moves time on by dt (at most maxTimeStepSize()). Every heartbeat interval it also sends a
+  /// Heartbeat and looks (without waiting) for a Stop from the coupler; a coupler silent for
+  /// longer than the timeout is taken for dead (PeerError), so a computing side stops too.
   void advance(double dt);
+
+  // ---- checkpoint and restart (Welcome.checkpoint_every, restart_window) --------------------
+  /// After initialize(): this run continues from the checkpoint of window restartWindow(); load
+  /// restartPath() before the first window.
+  bool isRestart() const { return restartWindow_ > 0; }
+  std::uint64_t restartWindow() const { return restartWindow_; }
+  std::string restartPath() const;
+  /// At a window start: the coupler's schedule asks for a checkpoint of the state at this
+  /// window's start time. Save to checkpointPath(), then call checkpointWritten(), before
+  /// writeState()/readState().
+  bool isCheckpointDue() const;
+  /// checkpoint_dir/wNNNNNN/<role>.h5, its directory created.
+  std::string checkpointPath() const;
+  /// Tells the coupler this side's checkpoint of the current window is on disk.
+  void checkpointWritten();
   /// Says Goodbye (after the last window) or, if called early, Error with `reason`.
   void finalize();
   /// Tells the coupler this side failed, so it can stop the other one (best effort).
@@ -96,6 +116,8 @@ class Participant {
   void receiveInto(void* envelope, int expectedBody, const char* what, double timeoutSeconds);
   void windowDone();
   void noteExchange();
+  void expectNoCheckpointDue(const char* call) const;
+  std::string checkpointFile(std::uint64_t window) const;
 
   ParticipantOptions options_;
   std::unique_ptr<Channel> channel_;
@@ -104,6 +126,11 @@ class Participant {
   std::uint64_t windows_ = 0, window_ = 0;
   double elapsedInWindow_ = 0;
   double heartbeatSeconds_ = 0;
+  std::chrono::steady_clock::time_point lastHeard_;  // last message from the coupler
+  std::chrono::steady_clock::time_point lastPoll_;
+  std::uint64_t checkpointEvery_ = 0, restartWindow_ = 0;
+  std::uint64_t checkpointSentFor_ = ~std::uint64_t{0};
+  std::string checkpointDir_;
   std::vector<std::int64_t> stateIds_;
   Timing sinceLast_;
   Timing total_;

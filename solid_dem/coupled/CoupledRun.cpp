@@ -10,6 +10,7 @@
 
 #include "CaseParticipant.hpp"
 #include "common/Error.hpp"
+#include "common/checkpoint/StateArchive.hpp"
 #include "common/Progress.hpp"
 #include "common/output/Schedule.hpp"
 
@@ -19,6 +20,11 @@ namespace {
 /// Broken bonds and what the fluid did, once per sample interval.
 struct Series {
   std::vector<double> t, brokenBonds, interfaceSize, forceX, forceY, outsideWalls;
+  template <class F>
+  void forEach(F&& f) {
+    f("series.t", t), f("series.broken_bonds", brokenBonds), f("series.interface", interfaceSize);
+    f("series.force_x", forceX), f("series.force_y", forceY), f("series.outside", outsideWalls);
+  }
   void write(const std::string& path) const {
     std::ofstream o(path);
     if (!o) throw IoError(path + ": cannot be written");
@@ -78,11 +84,11 @@ RunSummary runCoupled(const SolidCase& c, const config::CaseFile& file,
   spdlog::info("solid (coupled): {} particles, {} bonds, stable dt = {:.4g} s", solver.particles().size(),
                solver.bonds().size(), solver.stableTimeStep());
 
-  coupling::Participant participant(
-      coupling::participantOptions(file, coupling::Role::Solid, "solid_dem", dir));
+  auto participantOptions =
+      coupling::participantOptions(file, coupling::Role::Solid, "solid_dem", dir);
+  participantOptions.supportsCheckpoints = true;
+  coupling::Participant participant(participantOptions);
   std::unique_ptr<SolidWriter> writer;
-  if (c.output.enabled)
-    writer = std::make_unique<SolidWriter>(dir + "/solid.h5", solver, c.caseSettings.name);
   output::PeriodicSchedule frames(c.output.frameInterval), samples(c.output.frameInterval / 5);
   Progress progress("solid", c.caseSettings.endTime);
   RunSummary r;
@@ -94,10 +100,38 @@ RunSummary runCoupled(const SolidCase& c, const config::CaseFile& file,
   InterfaceParticles view;
   coupling::InterfaceState state;
   coupling::InterfaceForces forces;
+  // A checkpoint at a window start: the solver and everything the loop carries.
+  auto saveCheckpoint = [&] {
+    checkpoint::StateArchive a;
+    solver.saveState(a);
+    a.put("run.frames_next", frames.next());
+    a.put("run.samples_next", samples.next());
+    a.put("run.frames_written", static_cast<long long>(writer ? writer->frames() : 0));
+    a.put("run.last_frame_time", writer ? writer->lastTime() : -1.0);
+    series.forEach([&](const char* name, std::vector<double>& v) { a.put(name, v); });
+    a.write(participant.checkpointPath());
+    participant.checkpointWritten();
+  };
   try {
     participant.initialize();
+    if (participant.isRestart()) {
+      const auto a = checkpoint::StateArchive::read(participant.restartPath());
+      solver.restoreState(a);
+      frames.resumeAt(a.getDouble("run.frames_next"));
+      samples.resumeAt(a.getDouble("run.samples_next"));
+      series.forEach([&](const char* name, std::vector<double>& v) { a.get(name, v); });
+      if (c.output.enabled)
+        writer = std::make_unique<SolidWriter>(dir + "/solid.h5",
+                                               static_cast<int>(a.getInteger("run.frames_written")),
+                                               a.getDouble("run.last_frame_time"));
+      spdlog::info("solid (coupled): restarted from {} at t = {} s (step {})",
+                   participant.restartPath(), solver.time(), solver.steps());
+    } else if (c.output.enabled) {
+      writer = std::make_unique<SolidWriter>(dir + "/solid.h5", solver, c.caseSettings.name);
+    }
     while (participant.isCouplingOngoing()) {
       if (writer && frames.due(solver.time())) writer->write(solver);
+      if (participant.isCheckpointDue()) saveCheckpoint();
       if (participant.isWindowStart()) {
         // 1. The interface particles at t_n (the set changes when bonds break).
         solver.interfaceParticles(view);

@@ -21,6 +21,9 @@ SolidWriter::SolidWriter(const std::string& h5Path, const Solver& s, const std::
   frames_.setMetadata("bond_sigma_s_crit", s.bondParams().sigmaSCrit);
 }
 
+SolidWriter::SolidWriter(const std::string& h5Path, int keepFrames, double lastTime)
+    : frames_(h5Path, output::FrameWriter::Resume{keepFrames}), lastTime_(lastTime) {}
+
 void SolidWriter::write(const Solver& s) {
   const auto& p = s.particles();
   const auto& bonds = s.bonds();

@@ -20,6 +20,8 @@ class SolidWriter {
  public:
   /// Creates `h5Path` (and its .xmf); writes the run metadata.
   SolidWriter(const std::string& h5Path, const Solver& solver, const std::string& caseName);
+  /// Restart: continues `h5Path` after its first `keepFrames` frames (the last at lastTime).
+  SolidWriter(const std::string& h5Path, int keepFrames, double lastTime);
   void write(const Solver& solver);
   int frames() const { return frames_.frameCount(); }
   double lastTime() const { return lastTime_; }

@@ -29,6 +29,9 @@
 namespace sphdem::neighbours {
 class CellGrid;
 }
+namespace sphdem::checkpoint {
+class StateArchive;
+}
 
 namespace sphdem::solid {
 
@@ -118,6 +121,12 @@ class Solver {
   std::array<double, 2> boundaryDisplacement(std::size_t b) const;
   /// Intact bonds of particle i.
   int intactBonds(std::size_t i) const;
+
+  /// Checkpoint (SolverCheckpoint.cpp): the evolving state, so that a solver built from the
+  /// same case and restored continues bit for bit. restoreState throws IoError on a checkpoint
+  /// of another case.
+  void saveState(checkpoint::StateArchive& archive) const;
+  void restoreState(const checkpoint::StateArchive& archive);
 
   double time() const { return time_; }
   long long steps() const { return steps_; }

@@ -13,3 +13,12 @@ add_test(NAME integration.replay
 set_tests_properties(integration.replay PROPERTIES
   ENVIRONMENT "SPHDEM_BUILD=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1"
   TIMEOUT 120 LABELS integration)
+
+# Faults: kill -9 of each process (the others stop within the deadline, files read back), and a
+# checkpointed run killed and restarted, bitwise equal to an uninterrupted one.
+add_test(NAME integration.faults
+         COMMAND /usr/bin/python3 -m unittest -v test_faults
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(integration.faults PROPERTIES
+  ENVIRONMENT "SPHDEM_BUILD=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1"
+  TIMEOUT 400 LABELS integration)
