@@ -176,6 +176,23 @@ class HostileParticipantsTest(unittest.TestCase):
         self.refused("unexpected InterfaceState from the fluid while waiting for InterfaceState "
                      "from the solid", stopped=[solid])
 
+    def test_wrong_protocol_version_mid_run(self):
+        fluid, solid = self.both_welcomed()
+        solid.send(envelope("state", version=3, **state_fields()))
+        self.refused("coupler: the solid sent protocol version 3, expected 1", stopped=[fluid])
+
+    def test_goodbye_before_the_last_window(self):
+        fluid, solid = self.both_welcomed()
+        solid.send(envelope("goodbye", participant="fake_solid"))
+        self.refused("expected InterfaceState from the solid, got Goodbye (messages out of "
+                     "order)", stopped=[fluid])
+
+    def test_a_stranger_mid_run(self):
+        fluid, solid = self.both_welcomed()
+        self.peer("gas").send(envelope("state", **state_fields()))
+        self.refused("unexpected InterfaceState from the gas while waiting for InterfaceState "
+                     "from the solid", stopped=[fluid, solid])
+
     def fluid_answers(self, forces, expected):
         fluid, solid = self.both_welcomed()
         solid.send(envelope("state", **state_fields()))
