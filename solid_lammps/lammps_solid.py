@@ -54,17 +54,33 @@ class SolidWriter:
         self.file.create_dataset("reference/bonds", data=lattice.bonds + 1)
         self.file.create_dataset("reference/clamped", data=lattice.clamped.astype("i1"))
         self.frames = 0
+        self.pending = []
         self.file.flush()
 
+    FLUSH_ROWS = 256
+
     def row(self, values) -> None:
+        """One window's row. Rows are written in blocks (with every frame, every FLUSH_ROWS
+        windows and at close): resizing six datasets and flushing the file for each row cost
+        about 6 ms, more than LAMMPS's steps of a window."""
+        self.pending.append(tuple(values))
+        if len(self.pending) >= self.FLUSH_ROWS:
+            self.flush_rows()
+
+    def flush_rows(self) -> None:
+        if not self.pending:
+            return
         g = self.file["series"]
         n = g["time"].shape[0]
-        for c, v in zip(self.COLUMNS, values):
-            g[c].resize((n + 1,))
-            g[c][n] = v
+        block = np.array(self.pending, dtype="f8")
+        for k, c in enumerate(self.COLUMNS):
+            g[c].resize((n + len(block),))
+            g[c][n:] = block[:, k]
+        self.pending = []
         self.file.flush()
 
     def frame(self, t: float, x, y, vx, vy) -> None:
+        self.flush_rows()
         if not self.enabled:
             return
         g = self.file.create_group(f"frames/{self.frames:06d}")
@@ -100,6 +116,7 @@ class SolidWriter:
         os.replace(tmp, self.path[:-3] + ".xmf")
 
     def close(self) -> None:
+        self.flush_rows()
         self.file.close()
 
 
@@ -145,38 +162,43 @@ def run(args) -> int:
     next_frame = 0.0
     wall0 = time.perf_counter()
     options = participant_options(args.case, run_dir)
-    with Participant(args.name, "solid", program="lammps_solid.py (LAMMPS "
-                     f"{engine.lmp.version()})", **options) as p:
-        p.initialize()
-        substeps = engine.set_time_step(p.window_size)
-        log.info("%d windows of %g s, %d LAMMPS steps of %.4g s each", p.windows, p.window_size,
-                 substeps, engine.dt)
-        while p.is_coupling_ongoing():
-            if p.is_window_start():
-                t = p.time()
-                x, y, vx, vy = engine.positions()
-                if t >= next_frame - 1e-12:
-                    writer.frame(t, x, y, vx, vy)
-                    next_frame += cfg["output"]["frame_interval"]
-                ids = surface + 1
-                p.write_state(ids, x[surface], y[surface], vx[surface], vy[surface], radius)
-                f = p.read_forces()
-                engine.set_forces(f.ids - 1, f.fx, f.fy)
-                ke = 0.5 * engine.mass * float(np.sum(vx * vx + vy * vy))
-                writer.row((t, x[tip] - x0, y[tip] - y0, float(f.fx.sum()), float(f.fy.sum()), ke))
-            # The window at the stable step, in chunks short enough (wall time) for advance()
-            # to send the heartbeats that tell the coupler a slow solid is not a dead one.
-            left = substeps
-            while left > 0:
-                chunk = min(left, engine.steps_within(0.5 * p.heartbeat_interval_s))
-                engine.run(chunk)
-                left -= chunk
-                p.advance(p.max_time_step_size() if left == 0 else chunk * engine.dt)
-        x, y, vx, vy = engine.positions()
-        writer.frame(p.time(), x, y, vx, vy)
-        writer.file["series"].attrs["final_tip_dx"] = x[tip] - x0
-        writer.file["series"].attrs["final_tip_dy"] = y[tip] - y0
-        p.finalize()
+    try:
+        with Participant(args.name, "solid", program="lammps_solid.py (LAMMPS "
+                         f"{engine.lmp.version()})", **options) as p:
+            p.initialize()
+            substeps = engine.set_time_step(p.window_size)
+            log.info("%d windows of %g s, %d LAMMPS steps of %.4g s each", p.windows,
+                     p.window_size, substeps, engine.dt)
+            while p.is_coupling_ongoing():
+                if p.is_window_start():
+                    t = p.time()
+                    x, y, vx, vy = engine.positions()
+                    if t >= next_frame - 1e-12:
+                        writer.frame(t, x, y, vx, vy)
+                        next_frame += cfg["output"]["frame_interval"]
+                    ids = surface + 1
+                    p.write_state(ids, x[surface], y[surface], vx[surface], vy[surface], radius)
+                    f = p.read_forces()
+                    engine.set_forces(f.ids - 1, f.fx, f.fy)
+                    ke = 0.5 * engine.mass * float(np.sum(vx * vx + vy * vy))
+                    writer.row((t, x[tip] - x0, y[tip] - y0, float(f.fx.sum()),
+                                float(f.fy.sum()), ke))
+                # The window at the stable step, in chunks short enough (wall time) for advance()
+                # to send the heartbeats that tell the coupler a slow solid is not a dead one.
+                left = substeps
+                while left > 0:
+                    chunk = min(left, engine.steps_within(0.5 * p.heartbeat_interval_s))
+                    engine.run(chunk)
+                    left -= chunk
+                    p.advance(p.max_time_step_size() if left == 0 else chunk * engine.dt)
+            x, y, vx, vy = engine.positions()
+            writer.frame(p.time(), x, y, vx, vy)
+            writer.file["series"].attrs["final_tip_dx"] = x[tip] - x0
+            writer.file["series"].attrs["final_tip_dy"] = y[tip] - y0
+            p.finalize()
+    except BaseException:
+        writer.close()  # keep the series up to the failure (a blow-up shows in it)
+        raise
     wall = time.perf_counter() - wall0
     rate = lat.size * engine.steps / engine.run_seconds if engine.run_seconds > 0 else float("nan")
     writer.file.attrs["particle_steps_per_s"] = rate
