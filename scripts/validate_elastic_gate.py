@@ -5,6 +5,12 @@ writes summary.json and PNGs in the run directory.
 
   /usr/bin/python3 scripts/validate_elastic_gate.py [--case configs/elastic_gate.toml]
                                                     [--out runs/validation/elastic_gate] [--no-run]
+                                                    [--compare RUN_DIR[=LABEL] ...]
+
+--compare adds other runs of the case (e.g. the LAMMPS solid's, configs/elastic_gate_lammps.toml)
+to the table and to DIR/gate_compare.png, beside this run and the experiment:
+  /usr/bin/python3 scripts/validate_elastic_gate.py --no-run --out runs/elastic_gate \
+      --compare runs/gate_lammps=LAMMPS
 """
 import argparse
 import json
@@ -43,17 +49,20 @@ def frames(path):
 
 
 def free_end_series(solid_h5):
-    """Mean displacement of the free end's particles (the bottom row of the gate) over time.
-    For the LAMMPS solid (solid_lammps.h5), its own series of the free-end disc."""
-    if os.path.basename(solid_h5) == "solid_lammps.h5":
-        with h5py.File(solid_h5, "r") as f:
-            s = f["series"]
-            return s["time"][:], s["tip_dx"][:], s["tip_dy"][:], 1
+    """Mean displacement of the free end's particles (the bottom row of the gate) over time,
+    from the frames. solid_dem's solid.h5 and the LAMMPS solid's solid_lammps.h5 (frames in
+    lattice order, no radius: r is half the reference bond length) are read the same way, so
+    both curves use the same free-end definition."""
     fr = frames(solid_h5)
     t0, ids0, x0, _ = fr[0]
-    radius = fr[0][3]["radius"]
+    if "radius" in fr[0][3]:
+        radius = float(fr[0][3]["radius"].max())
+    else:
+        with h5py.File(solid_h5, "r") as f:
+            a, b = f["reference/bonds"][0] - 1
+            radius = 0.5 * float(np.hypot(*(x0[b] - x0[a])))
     ymin = x0[:, 1].min()
-    tip_ids = ids0[x0[:, 1] < ymin + 0.5 * radius.max()]
+    tip_ids = ids0[x0[:, 1] < ymin + 0.5 * radius]
     ref = {i: p for i, p in zip(ids0, x0)}
     t, dx, dy = [], [], []
     for time_, ids, pos, _ in fr:
@@ -65,8 +74,15 @@ def free_end_series(solid_h5):
     return np.array(t), np.array(dx), np.array(dy), len(tip_ids)
 
 
+def solid_file(run_dir):
+    h5 = os.path.join(run_dir, "solid.h5")
+    return h5 if os.path.exists(h5) else os.path.join(run_dir, "solid_lammps.h5")
+
+
 def errors(t_sim, v_sim, t_ref, v_ref):
-    m = t_ref <= T_COMPARE + 1e-9
+    """RMS and largest |error| at the experiment's samples up to T_COMPARE, or up to the end of
+    the simulated series if it stops earlier (a run that failed part way)."""
+    m = t_ref <= min(T_COMPARE, t_sim[-1]) + 1e-9
     sim = np.interp(t_ref[m], t_sim, v_sim)
     e = sim - v_ref[m]
     return float(np.sqrt(np.mean(e ** 2))), float(np.max(np.abs(e)))
@@ -117,6 +133,8 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "runs", "validation", "elastic_gate"))
     ap.add_argument("--no-run", action="store_true", help="only post-process an existing run")
     ap.add_argument("--threads", default="1")
+    ap.add_argument("--compare", action="append", default=[], metavar="RUN_DIR[=LABEL]",
+                    help="another run of the case to plot and tabulate beside this one")
     a = ap.parse_args()
     wall = float("nan")
     if not a.no_run:
@@ -131,9 +149,7 @@ def main():
     if not a.no_run:
         open(os.path.join(a.out, "wall_s.txt"), "w").write(f"{wall}\n")
 
-    solid_h5 = os.path.join(a.out, "solid.h5")
-    if not os.path.exists(solid_h5):
-        solid_h5 = os.path.join(a.out, "solid_lammps.h5")
+    solid_h5 = solid_file(a.out)
     t, dx, dy, ntip = free_end_series(solid_h5)
     ex_t, ex_x = load_ref("chrono_Ex10X.txt")
     ey_t, ey_y = load_ref("chrono_Ex10Y.txt")
@@ -179,7 +195,7 @@ def main():
     fig, axs = plt.subplots(1, 2, figsize=(11, 4))
     for ax, sim, et, ev, at, av, lab in ((axs[0], dx, ex_t, ex_x, an_xt, an_x, "x"),
                                          (axs[1], dy, ey_t, ey_y, an_yt, an_y, "y")):
-        ax.plot(t, 1e3 * sim, "-", label="this code (SPH-DEM)")
+        ax.plot(t, 1e3 * sim, "-", label=f"this code ({label_of(a.out)})")
         ax.plot(et, 1e3 * ev, "ko", label="experiment (Antoci et al. 2007)")
         ax.plot(at, 1e3 * av, "--", c="0.5", label="SPH (Antoci et al. 2007)")
         ax.set_xlabel("t [s]")
@@ -191,7 +207,47 @@ def main():
     fig.savefig(os.path.join(a.out, "gate_displacement.png"), dpi=120)
     plt.close(fig)
     snapshots(a.out, [0.04 * k for k in range(1, 10)], os.path.join(a.out, "gate_snapshots.png"))
+    if a.compare:
+        compare(a, (t, dx, dy), (ex_t, ex_x, ey_t, ey_y))
     print(f"summary.json and PNGs in {a.out}")
+
+
+def label_of(run_dir):
+    return "LAMMPS" if os.path.basename(solid_file(run_dir)) == "solid_lammps.h5" else "solid_dem"
+
+
+def compare(a, this, experiment):
+    """This run and the --compare runs against the experiment: a table and gate_compare.png."""
+    ex_t, ex_x, ey_t, ey_y = experiment
+    runs = [(f"{label_of(a.out)} ({os.path.basename(os.path.normpath(a.out))})", *this)]
+    for spec in a.compare:
+        d, _, lab = spec.partition("=")
+        t, dx, dy, _ = free_end_series(solid_file(d))
+        runs.append((lab or f"{label_of(d)} ({os.path.basename(os.path.normpath(d))})", t, dx, dy))
+    print(f"\nCompared runs, free end vs experiment over 0-{T_COMPARE} s")
+    print(f"{'':32}{'RMS x':>8}{'RMS y':>8}{'max x':>8}{'max y':>8}{'end t':>8}  [mm, s]")
+    rows = []
+    for lab, t, dx, dy in runs:
+        rx, mx = errors(t, dx, ex_t, ex_x)
+        ry, my = errors(t, dy, ey_t, ey_y)
+        print(f"{lab[:32]:32}{1e3*rx:8.2f}{1e3*ry:8.2f}{1e3*mx:8.2f}{1e3*my:8.2f}{t[-1]:8.3f}")
+        rows.append(dict(label=lab, rms_x_mm=1e3 * rx, rms_y_mm=1e3 * ry, max_err_x_mm=1e3 * mx,
+                         max_err_y_mm=1e3 * my, end_t=float(t[-1])))
+    with open(os.path.join(a.out, "compare.json"), "w") as f:
+        json.dump(rows, f, indent=1)
+    fig, axs = plt.subplots(1, 2, figsize=(11, 4))
+    for ax, k, et, ev, lab in ((axs[0], 2, ex_t, ex_x, "x"), (axs[1], 3, ey_t, ey_y, "y")):
+        for r in runs:
+            ax.plot(r[1], 1e3 * r[k], "-", label=r[0])
+        ax.plot(et, 1e3 * ev, "ko", ms=4, label="experiment (Antoci et al. 2007)")
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel(f"free-end {lab} displacement [mm]")
+        ax.set_xlim(0, 0.4)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(a.out, "gate_compare.png"), dpi=120)
+    plt.close(fig)
 
 
 if __name__ == "__main__":
