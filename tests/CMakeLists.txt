@@ -6,3 +6,5 @@ foreach(dir unit/common unit/solid unit/fluid unit/coupler integration validatio
     add_subdirectory(${dir})
   endif()
 endforeach()
+# Smoke tests of the benchmark binaries (the benchmark itself: scripts/bench.sh).
+add_subdirectory(bench)

@@ -359,7 +359,7 @@ int main(int argc, char** argv) {
   int repeats = 3;
   double budget = 1.5;  // seconds of exchange per block when --windows is 0
   double timeout = 60;
-  bool codec = true;
+  bool codec = true, codecOnly = false;
   std::string json, dir;
   app.add_option("--sizes", sizes, "Interface particle counts")->delimiter(',');
   app.add_option("--windows", windows,
@@ -369,6 +369,7 @@ int main(int argc, char** argv) {
   app.add_option("--repeats", repeats, "Raw and coupled blocks per size (alternating)");
   app.add_option("--timeout", timeout, "Coupling deadline [s]");
   app.add_option("--codec", codec, "Also time encode/decode/validate alone (true/false)");
+  app.add_flag("--codec-only", codecOnly, "Only the one-thread codec figures (for profiling)");
   app.add_option("--dir", dir, "Directory for the ipc endpoints (default: a fresh temp dir)");
   app.add_option("--json", json, "Also write the results as JSON here");
   CLI11_PARSE(app, argc, argv);
@@ -404,7 +405,7 @@ int main(int argc, char** argv) {
     }
     const std::size_t total = r.windows + warmup;
     Stats bestRaw, bestCoupled;
-    for (int rep = 0; rep < std::max(1, repeats); ++rep) {
+    for (int rep = 0; rep < (codecOnly ? 0 : std::max(1, repeats)); ++rep) {
       const std::string rawEp = "ipc://" + (base / ("raw" + std::to_string(block) + ".ipc")).string();
       const std::string cpEp = "ipc://" + (base / ("cp" + std::to_string(block) + ".ipc")).string();
       ++block;
@@ -420,7 +421,8 @@ int main(int argc, char** argv) {
     }
     r.raw = bestRaw;
     r.coupled = bestCoupled;
-    if (codec) r.codec = measureCodec(state, forces);
+    if (codec || codecOnly) r.codec = measureCodec(state, forces);
+    codec = codec || codecOnly;
     std::printf("%10zu %10zu %10zu %7zu %12.1f %12.1f %12.1f %12.1f %8.2f %8.2f\n", n,
                 r.stateBytes, r.forcesBytes, r.windows, 1e6 * r.raw.median, 1e6 * r.raw.p90,
                 1e6 * r.coupled.median, 1e6 * r.coupled.p90, r.coupled.median / r.raw.median,

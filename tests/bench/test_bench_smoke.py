@@ -1,0 +1,76 @@
+"""The benchmark binaries at tiny sizes: they exit 0 and write the JSON scripts/bench.sh reads."""
+import json
+import math
+import os
+import subprocess
+import tempfile
+import unittest
+
+
+def run(cmd, timeout=60):
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    if p.returncode != 0:
+        raise AssertionError(f"{cmd} exited {p.returncode}:\n{p.stdout}\n{p.stderr}")
+    return p.stdout
+
+
+class BenchExchangeSmoke(unittest.TestCase):
+    def test_tiny_sizes_write_valid_json(self):
+        exe = os.environ["BENCH_EXCHANGE"]
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "exchange.json")
+            stdout = run([exe, "--sizes", "10,300", "--windows", "25", "--warmup", "2",
+                          "--repeats", "2", "--json", out])
+            self.assertIn("load average", stdout)
+            doc = json.load(open(out))
+            # The ipc endpoints lived in a temporary directory of their own, removed at the end.
+        self.assertEqual(doc["benchmark"], "exchange")
+        self.assertEqual(len(doc["load_average_before"]), 3)
+        rows = doc["results"]
+        self.assertEqual([r["interface_particles"] for r in rows], [10, 300])
+        for r in rows:
+            self.assertEqual(r["windows"], 25)
+            for path in ("raw", "coupled"):
+                s = r[path]
+                self.assertEqual(s["samples"], 25, path)
+                self.assertGreater(s["median_s"], 0, path)
+                self.assertLessEqual(s["min_s"], s["median_s"], path)
+                self.assertLessEqual(s["median_s"], s["p90_s"], path)
+            self.assertEqual(len(r["raw_block_medians_s"]), 2)
+            self.assertEqual(len(r["coupled_block_medians_s"]), 2)
+            self.assertAlmostEqual(r["ratio_median"],
+                                   r["coupled"]["median_s"] / r["raw"]["median_s"], delta=1e-3)
+            self.assertTrue(math.isfinite(r["ratio_p90"]))
+            for k, v in r["codec_s"].items():
+                self.assertGreater(v, 0, k)
+        # Each particle adds ids, x, y, vx, vy, radius to the state and ids, fx, fy to the
+        # forces: at least 5 doubles and 3 doubles more per particle.
+        small, big = rows
+        self.assertGreaterEqual(big["state_bytes"] - small["state_bytes"], 290 * 5 * 8)
+        self.assertGreaterEqual(big["forces_bytes"] - small["forces_bytes"], 290 * 2 * 8)
+
+
+class BenchSolidSmoke(unittest.TestCase):
+    def test_tiny_plate_writes_valid_json(self):
+        exe = os.environ["BENCH_SOLID"]
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "solid.json")
+            run([exe, "--sizes", "400,1600", "--steps", "5", "--warmup", "1", "--threads", "1",
+                 "--json", out])
+            doc = json.load(open(out))
+        rows = doc["results"]
+        self.assertEqual(len(rows), 2)
+        for r, n in zip(rows, (400, 1600)):
+            # The plate is scaled to about the asked count (whole rows and columns of discs).
+            self.assertLess(abs(r["particles"] - n) / n, 0.25, r)
+            self.assertEqual(r["steps"], 5)
+            self.assertGreater(r["particle_steps_per_s"], 0)
+            # A hexagonal packing: interior discs have 6 bonds, the edges fewer.
+            self.assertTrue(2.5 < r["bonds_per_particle"] <= 6.0, r)
+            self.assertAlmostEqual(r["neighbours"],
+                                   r["bonds_per_particle"] + r["contacts_per_particle"], places=3)
+            self.assertGreater(r["bytes_per_particle"], 0)
+
+
+if __name__ == "__main__":
+    unittest.main()
