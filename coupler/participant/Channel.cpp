@@ -5,6 +5,7 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstring>
 #include <zmq.hpp>
 
@@ -121,7 +122,16 @@ Channel::Channel(Kind kind, const std::string& endpoint, const std::string& iden
   // A peer sending more than this is disconnected by ZeroMQ (bounded memory); up to it, a
   // frame over kMaxMessageBytes is refused by decodeEnvelope() with its size.
   socket_->set(zmq::sockopt::maxmsgsize, static_cast<int64_t>(kTransportLimitBytes));
-  if (kind == Kind::Router && endpoint.rfind("ipc://", 0) == 0) checkIpcPath(endpoint);
+  if (endpoint.rfind("ipc://", 0) == 0) {
+    const std::size_t length = endpoint.size() - 6, most = sizeof(sockaddr_un::sun_path) - 1;
+    if (length > most)
+      throw CouplingError("cannot " + std::string(kind == Kind::Router ? "bind" : "connect to") +
+                          " endpoint '" + endpoint + "': the socket path is " +
+                          std::to_string(length) + " characters, more than the " +
+                          std::to_string(most) + " a Unix socket allows; use a shorter run "
+                          "directory (--out) or a tcp:// [coupling] endpoint");
+    if (kind == Kind::Router) checkIpcPath(endpoint);
+  }
   try {
     if (kind == Kind::Router) {
       socket_->set(zmq::sockopt::router_mandatory, 1);  // sending to an unknown peer fails loudly
@@ -133,7 +143,7 @@ Channel::Channel(Kind kind, const std::string& endpoint, const std::string& iden
   } catch (const zmq::error_t& e) {
     throw CouplingError("cannot " + std::string(kind == Kind::Router ? "bind" : "connect to") +
                         " endpoint '" + endpoint + "': " + e.what() +
-                        (kind == Kind::Router
+                        (kind == Kind::Router && e.num() == EADDRINUSE
                              ? " (is another coupler running, or the port in use?)"
                              : ""));
   }

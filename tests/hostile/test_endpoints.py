@@ -117,6 +117,21 @@ class EndpointTest(unittest.TestCase):
             finally:
                 first.kill()
 
+    def test_ipc_path_too_long_for_a_unix_socket(self):
+        with TempDir() as d:
+            run_dir = os.path.join(d, "r" * 120)
+            ipc = os.path.join(run_dir, "coupler.ipc")
+            case = write_case(d, "connect_timeout = 1.0\n")
+            for program in ("coupler", "fluid", "solid"):
+                with self.subTest(program=program):
+                    args = [] if program == "coupler" else ["--coupled"]
+                    code, out = run(program, case, *args, "--out", run_dir, directory=d)
+                    assert_clean_exit(self, code, 2 if program == "coupler" else 1, out)
+                    verb = "bind" if program == "coupler" else "connect to"
+                    self.assertIn(f"cannot {verb} endpoint 'ipc://{ipc}': the socket path is "
+                                  f"{len(ipc)} characters, more than the 107 a Unix socket "
+                                  "allows; use a shorter run directory (--out)", out)
+
     def test_coupler_refuses_to_replace_a_file_that_is_not_a_socket(self):
         with TempDir() as d:
             run_dir = os.path.join(d, "run")
