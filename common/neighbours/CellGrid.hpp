@@ -52,16 +52,22 @@ class CellGrid {
   /// Calls f(j) for every point j in the 3x3 block of cells around point i (i itself included).
   template <class F>
   void forEachCandidate(std::size_t i, F&& f) const {
+    forEachCandidateRange(i, [&](std::int32_t begin, std::int32_t end) {
+      for (std::int32_t k = begin; k < end; ++k) f(static_cast<std::size_t>(sorted_[k]));
+    });
+  }
+
+  /// The same candidates as forEachCandidate, as up to three ranges [begin, end) of positions
+  /// in cellOrder() (one per row of the 3x3 block, bottom row first), so a caller can stream
+  /// over its own copies of the points' data laid out in cell order.
+  template <class F>
+  void forEachCandidateRange(std::size_t i, F&& f) const {
     const int c = cellOf_[i];
     const int cx = c % nx_, cy = c / nx_;
-    for (int dy = -1; dy <= 1; ++dy) {
-      const int yy = cy + dy;
-      if (yy < 0 || yy >= ny_) continue;
-      const int xlo = std::max(cx - 1, 0), xhi = std::min(cx + 1, nx_ - 1);
-      const std::int32_t begin = cellStart_[static_cast<std::size_t>(yy * nx_ + xlo)];
-      const std::int32_t end = cellStart_[static_cast<std::size_t>(yy * nx_ + xhi) + 1];
-      for (std::int32_t k = begin; k < end; ++k) f(static_cast<std::size_t>(sorted_[k]));
-    }
+    const int xlo = std::max(cx - 1, 0), xhi = std::min(cx + 1, nx_ - 1);
+    for (int yy = std::max(cy - 1, 0); yy <= std::min(cy + 1, ny_ - 1); ++yy)
+      f(cellStart_[static_cast<std::size_t>(yy * nx_ + xlo)],
+        cellStart_[static_cast<std::size_t>(yy * nx_ + xhi) + 1]);
   }
 
   /// Calls f(j) for every point j in the cells that may hold a point within the cell size of
@@ -83,6 +89,11 @@ class CellGrid {
   /// Point indices in cell order (row-major cells, increasing index within a cell): a good
   /// order to renumber particles for memory locality.
   std::span<const std::int32_t> cellOrder() const { return sorted_; }
+  /// Bytes held by the grid's buffers (their capacities).
+  std::size_t memoryBytes() const {
+    return sizeof(std::int32_t) *
+           (cellStart_.capacity() + cursor_.capacity() + cellOf_.capacity() + sorted_.capacity());
+  }
   int cellsX() const { return nx_; }
   int cellsY() const { return ny_; }
 
