@@ -25,6 +25,12 @@ struct AntiClump_Monaghan2000 {
     for (int k = 0; k < exponent; ++k) fn *= f;
     return epsilon * std::fabs(pTerm) * fn;
   }
+  /// term() for exponent 4 (the default), unrolled with the same products in the same order,
+  /// so the neighbour loop vectorises; epsilon must be > 0.
+  double term4(double pTerm, double w) const {
+    const double f = w * invWDeltaP;
+    return epsilon * std::fabs(pTerm) * (f * f * f * f);
+  }
 };
 
 }  // namespace sphdem::fluid

@@ -11,6 +11,24 @@ add_library(fluid_sph_lib
   CoupledRun.cpp)
 target_include_directories(fluid_sph_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fluid_sph_lib PUBLIC sphdem_common sphdem_case_participant OpenMP::OpenMP_CXX
+# The neighbour loops vectorise only if sqrt need not set errno and a computed-then-selected
+# value may be evaluated speculatively; neither changes a result bit. -ffp-contract=off: no
+# fused multiply-add, and no reassociation (no -ffast-math), so every build, every clone
+# below and -march=native give the same bits.
+target_compile_options(fluid_sph_lib PRIVATE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno -fno-trapping-math -ffp-contract=off>)
+# The neighbour loops also compiled for AVX2, chosen at run time (GCC/Clang target_clones).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang"
+   AND NOT SPHDEM_NATIVE)
+  set(_clones_default ON)
+else()
+  set(_clones_default OFF)
+endif()
+option(SPHDEM_FLUID_CLONES "fluid_sph: AVX2 copies of the neighbour loops, picked at run time"
+       ${_clones_default})
+if(SPHDEM_FLUID_CLONES)
+  target_compile_definitions(fluid_sph_lib PRIVATE SPHDEM_FLUID_CLONES)
+endif()
                       PRIVATE ${HDF5_C_LIBRARIES})
 
 add_executable(fluid_sph main.cpp)

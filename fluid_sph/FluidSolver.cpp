@@ -5,8 +5,18 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <type_traits>
 
 #include "common/Error.hpp"
+
+// SPHDEM_FLUID_CLONES (CMake option, on by default on x86-64): the neighbour loops are also
+// compiled for AVX2 and picked at run time (the default build stays portable). No FMA and no
+// reassociation in either (-ffp-contract=off), so both give the same bits.
+#if defined(SPHDEM_FLUID_CLONES)
+#define SPHDEM_LOOP_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define SPHDEM_LOOP_CLONES
+#endif
 
 namespace sphdem::fluid {
 
@@ -14,6 +24,10 @@ namespace {
 
 constexpr std::int32_t kFluid = static_cast<std::int32_t>(Kind::Fluid);
 constexpr std::int32_t kStructure = static_cast<std::int32_t>(Kind::Structure);
+// Neighbour loops: lists are evaluated kBlock neighbours at a time (gather, vectorised pair
+// terms, ordered sums); particles are dealt to threads kChunk at a time.
+constexpr std::size_t kBlock = 64;
+constexpr std::size_t kChunk = 256;
 
 double soundSpeedOf(const FluidParams& p, const GeometryInfo& g, double gravity) {
   const double vMax =
@@ -209,6 +223,19 @@ void FluidSolver::findNeighbours() {
   list_.build(grid_, ps_, radius, params_.boundaryPressure == "extrapolated");
 }
 
+void FluidSolver::packNeighbours() {
+  const std::size_t n = ps_.size();
+  pack_.resize(n);
+  pOverRho2_.resize(n, 0.0);
+  const ParticleSet& s = ps_;
+  const double* pr2 = pOverRho2_.data();
+  NeighbourData* pk = pack_.data();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    pk[i] = {s.x[i], s.y[i], s.vx[i], s.vy[i], s.rho[i], s.m[i], pr2[i],
+             s.kind[i] == kFluid ? 1.0 : 0.0};
+}
+
 void FluidSolver::equationOfState() {
   const std::size_t n = ps_.size();
   pOverRho2_.resize(n);
@@ -237,31 +264,64 @@ void FluidSolver::forcePass() {
 
 // Eq. (41): Dρ_i/Dt = Σ_j m_j v_ij · ∇_i W_ij over every neighbour (walls have v = 0), and
 // Eq. (53): δv_i = ε Σ_j m_j (v_j − v_i) W_ij / ρ̄_ij over fluid neighbours.
+// Each list is taken in blocks: gather the neighbours' data into contiguous buffers, evaluate
+// the pair terms in a loop the compiler vectorises, then add them up in list order (the same
+// additions, in the same order, as one term at a time).
 template <class K>
 void FluidSolver::densityRatePassWith(const K& kernel) {
-  const std::size_t n = ps_.size();
+  if (xsph_.epsilon > 0)
+    densityRateLoop<true>(kernel);
+  else
+    densityRateLoop<false>(kernel);
+}
+
+template <bool UseXsph, class K>
+void FluidSolver::densityRateLoop(const K& kernel) {
+  packNeighbours();
+  const std::size_t n = ps_.size(), chunks = (n + kChunk - 1) / kChunk;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t ch = 0; ch < chunks; ++ch)
+    densityRateRange<UseXsph>(kernel, ch * kChunk, std::min(n, (ch + 1) * kChunk));
+}
+
+template <bool UseXsph, class K>
+SPHDEM_LOOP_CLONES void FluidSolver::densityRateRange(const K& kernel, std::size_t lo,
+                                                      std::size_t hi) {
   const double *x = ps_.x.data(), *y = ps_.y.data(), *vx = ps_.vx.data(), *vy = ps_.vy.data();
-  const double *m = ps_.m.data(), *rho = ps_.rho.data();
+  const double* rho = ps_.rho.data();
   const std::int32_t* kind = ps_.kind.data();
   double *drho = ps_.drho.data(), *xsx = ps_.xsx.data(), *xsy = ps_.xsy.data();
   const Xsph_Monaghan1989 xsph = xsph_;
-  const bool useXsph = xsph.epsilon > 0;
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
+  const NeighbourData* pk = pack_.data();
+  for (std::size_t i = lo; i < hi; ++i) {
     if (kind[i] != kFluid) continue;
     const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], rhoi = rho[i];
     double d = 0, sx = 0, sy = 0;
-    for (const std::int32_t j : list_.of(i)) {
-      const double dx = xi - x[j], dy = yi - y[j];
-      const double r = std::sqrt(dx * dx + dy * dy);
-      const double f = kernel.gradFactor(r);
-      const double dvx = vxi - vx[j], dvy = vyi - vy[j];
-      d += m[j] * f * (dvx * dx + dvy * dy);
-      if (useXsph && kind[j] == kFluid) {
-        const double wgt = xsph.weight(m[j], rhoi, rho[j], kernel.w(r));
-        sx -= wgt * dvx;
-        sy -= wgt * dvy;
+    const auto list = list_.of(i);
+    for (std::size_t off = 0; off < list.size(); off += kBlock) {
+      const std::size_t nb = std::min(kBlock, list.size() - off);
+      alignas(64) double bx[kBlock], by[kBlock], bvx[kBlock], bvy[kBlock], bm[kBlock];
+      alignas(64) double brho[kBlock], bfl[kBlock], td[kBlock], tx[kBlock], ty[kBlock];
+      for (std::size_t c = 0; c < nb; ++c) {
+        const NeighbourData& q = pk[list[off + c]];
+        bx[c] = q.x, by[c] = q.y, bvx[c] = q.vx, bvy[c] = q.vy, bm[c] = q.m, brho[c] = q.rho;
+        bfl[c] = q.fluid;
       }
+      for (std::size_t c = 0; c < nb; ++c) {
+        const double dx = xi - bx[c], dy = yi - by[c];
+        const double r = std::sqrt(dx * dx + dy * dy);
+        const double f = kernel.gradFactor(r);
+        const double dvx = vxi - bvx[c], dvy = vyi - bvy[c];
+        td[c] = bm[c] * f * (dvx * dx + dvy * dy);
+        if constexpr (UseXsph) {
+          const double wgt = xsph.weight(bm[c], rhoi, brho[c], kernel.w(r));
+          tx[c] = bfl[c] != 0.0 ? wgt * dvx : 0.0;
+          ty[c] = bfl[c] != 0.0 ? wgt * dvy : 0.0;
+        }
+      }
+      for (std::size_t c = 0; c < nb; ++c) d += td[c];
+      if constexpr (UseXsph)
+        for (std::size_t c = 0; c < nb; ++c) sx -= tx[c], sy -= ty[c];
     }
     drho[i] = d;
     xsx[i] = sx;
@@ -328,9 +388,49 @@ void FluidSolver::boundaryPressureWith(const K& kernel) {
 // Every factor is symmetric in (i, j) and r_ij, v_ij change sign exactly, so g_ji = −g_ij
 // bitwise. Fluid particles gather a_i = Σ_j m_j g_ij + g; structure particles gather the
 // reaction f_i = Σ_{j fluid} m_i m_j g_ij, the exact opposite of what they exerted.
+// Blocked like the density rate: gather, vectorised pair terms, sums in list order.
 template <class K>
 void FluidSolver::forcePassWith(const K& kernel) {
-  const std::size_t n = ps_.size();
+  const bool art = artificial_.alphaCh > 0;
+  const int clump = antiClump_.epsilon > 0 ? (antiClump_.exponent == 4 ? 4 : -1) : 0;
+  auto run = [&]<bool A>(std::bool_constant<A>) {
+    if (clump == 4)
+      forceLoop<A, 4>(kernel);
+    else if (clump == 0)
+      forceLoop<A, 0>(kernel);
+    else
+      forceLoop<A, -1>(kernel);
+  };
+  if (art)
+    run(std::true_type{});
+  else
+    run(std::false_type{});
+}
+
+template <bool UseArt, int Clump, class K>
+void FluidSolver::forceLoop(const K& kernel) {
+  const std::size_t n = ps_.size(), chunks = (n + kChunk - 1) / kChunk;
+  if (!structureIndex_.empty()) {
+    structFx_.resize(n);
+    structFy_.resize(n);
+    onFluidX_.assign(n, 0.0);
+    onFluidY_.assign(n, 0.0);
+  }
+  packNeighbours();
+  double maxA2 = 0, maxV2 = 0;
+#pragma omp parallel for schedule(dynamic, 1) reduction(max : maxA2, maxV2)
+  for (std::size_t ch = 0; ch < chunks; ++ch) {
+    const auto [a2, v2] = forceRange<UseArt, Clump>(kernel, ch * kChunk, std::min(n, (ch + 1) * kChunk));
+    maxA2 = std::max(maxA2, a2);
+    maxV2 = std::max(maxV2, v2);
+  }
+  maxAccel_ = std::sqrt(maxA2);
+  maxSpeed_ = std::sqrt(maxV2);
+}
+
+template <bool UseArt, int Clump, class K>
+SPHDEM_LOOP_CLONES std::array<double, 2> FluidSolver::forceRange(const K& kernel, std::size_t lo,
+                                                                 std::size_t hi) {
   const double *x = ps_.x.data(), *y = ps_.y.data(), *vx = ps_.vx.data(), *vy = ps_.vy.data();
   const double *m = ps_.m.data(), *rho = ps_.rho.data(), *pr2 = pOverRho2_.data();
   const std::int32_t* kind = ps_.kind.data();
@@ -338,47 +438,51 @@ void FluidSolver::forcePassWith(const K& kernel) {
   const Viscosity_Morris1997 visc = viscosity_;
   const AntiClump_Monaghan2000 clump = antiClump_;
   const Viscosity_Monaghan1992 art = artificial_;
-  const bool useArt = art.alphaCh > 0;
-  const bool useClump = clump.epsilon > 0;
   const double gx = gravity_[0], gy = gravity_[1];
   const bool coupled = !structureIndex_.empty();
-  if (coupled) {
-    structFx_.resize(n);
-    structFy_.resize(n);
-    onFluidX_.assign(n, 0.0);
-    onFluidY_.assign(n, 0.0);
-  }
   double* sfx = structFx_.data();
   double* sfy = structFy_.data();
   double* ofx = onFluidX_.data();
   double* ofy = onFluidY_.data();
+  const NeighbourData* pk = pack_.data();
   double maxA2 = 0, maxV2 = 0;
-#pragma omp parallel for schedule(static) reduction(max : maxA2, maxV2)
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = lo; i < hi; ++i) {
     const std::int32_t ki = kind[i];
     if (ki != kFluid && ki != kStructure) continue;
     const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], rhoi = rho[i], pi = pr2[i];
     const bool structure = ki == kStructure;
     double sx = 0, sy = 0, fromStructX = 0, fromStructY = 0;
-    for (const std::int32_t j : list_.of(i)) {  // (a structure particle lists fluid only)
-      const double dx = xi - x[j], dy = yi - y[j];
-      const double r2 = dx * dx + dy * dy;
-      const double r = std::sqrt(r2);
-      const double f = kernel.gradFactor(r);
-      const double pij = pi + pr2[j];
-      const double rij = useClump ? clump.term(pij, kernel.w(r)) : 0.0;
-      const double dvx = vxi - vx[j], dvy = vyi - vy[j];
-      const double piij = useArt ? art.pi(rhoi, rho[j], dvx * dx + dvy * dy, r2) : 0.0;
-      const double s1 = -(pij + rij + piij) * f;
-      const double s2 = visc.coefficient(rhoi, rho[j], f, r2);
-      const double gxij = s1 * dx + s2 * dvx;
-      const double gyij = s1 * dy + s2 * dvy;
-      sx += m[j] * gxij;
-      sy += m[j] * gyij;
-      if (coupled && kind[j] == kStructure) {
-        fromStructX += m[j] * gxij;
-        fromStructY += m[j] * gyij;
+    const auto list = list_.of(i);  // (a structure particle lists fluid only)
+    for (std::size_t off = 0; off < list.size(); off += kBlock) {
+      const std::size_t nb = std::min(kBlock, list.size() - off);
+      alignas(64) double bx[kBlock], by[kBlock], bvx[kBlock], bvy[kBlock], bm[kBlock];
+      alignas(64) double brho[kBlock], bpr[kBlock], tx[kBlock], ty[kBlock];
+      for (std::size_t c = 0; c < nb; ++c) {
+        const NeighbourData& q = pk[list[off + c]];
+        bx[c] = q.x, by[c] = q.y, bvx[c] = q.vx, bvy[c] = q.vy, bm[c] = q.m, brho[c] = q.rho;
+        bpr[c] = q.pOverRho2;
       }
+      for (std::size_t c = 0; c < nb; ++c) {
+        const double dx = xi - bx[c], dy = yi - by[c];
+        const double r2 = dx * dx + dy * dy;
+        const double r = std::sqrt(r2);
+        const double f = kernel.gradFactor(r);
+        const double pij = pi + bpr[c];
+        double rij = 0.0;
+        if constexpr (Clump == 4) rij = clump.term4(pij, kernel.wInside(r));  // × f below
+        if constexpr (Clump < 0) rij = clump.term(pij, kernel.w(r));
+        const double dvx = vxi - bvx[c], dvy = vyi - bvy[c];
+        double piij = 0.0;
+        if constexpr (UseArt) piij = art.pi(rhoi, brho[c], dvx * dx + dvy * dy, r2);
+        const double s1 = -(pij + rij + piij) * f;
+        const double s2 = visc.coefficient(rhoi, brho[c], f, r2);
+        tx[c] = bm[c] * (s1 * dx + s2 * dvx);
+        ty[c] = bm[c] * (s1 * dy + s2 * dvy);
+      }
+      for (std::size_t c = 0; c < nb; ++c) sx += tx[c], sy += ty[c];
+      if (coupled)
+        for (std::size_t c = 0; c < nb; ++c)
+          if (kind[list[off + c]] == kStructure) fromStructX += tx[c], fromStructY += ty[c];
     }
     if (coupled && !structure) {
       ofx[i] = m[i] * fromStructX;
@@ -394,8 +498,7 @@ void FluidSolver::forcePassWith(const K& kernel) {
     maxA2 = std::max(maxA2, ax[i] * ax[i] + ay[i] * ay[i]);
     maxV2 = std::max(maxV2, vxi * vxi + vyi * vyi);
   }
-  maxAccel_ = std::sqrt(maxA2);
-  maxSpeed_ = std::sqrt(maxV2);
+  return {maxA2, maxV2};
 }
 
 // ---- coupling -----------------------------------------------------------------------------
@@ -502,6 +605,18 @@ void FluidSolver::updateStructureIndex() {
 }
 
 // ---- diagnostics --------------------------------------------------------------------------
+
+std::size_t FluidSolver::memoryBytes() const {
+  std::size_t bytes = 0;
+  for (const auto* a : {&ps_.x, &ps_.y, &ps_.vx, &ps_.vy, &ps_.ax, &ps_.ay, &ps_.rho, &ps_.drho,
+                        &ps_.p, &ps_.m, &ps_.xsx, &ps_.xsy, &ps_.radius, &pOverRho2_, &scratch_,
+                        &structFx_, &structFy_, &onFluidX_, &onFluidY_})
+    bytes += a->capacity() * sizeof(double);
+  bytes += (ps_.id.capacity() + scratchInt_.capacity()) * sizeof(std::int64_t);
+  bytes += (ps_.kind.capacity() + order_.capacity()) * sizeof(std::int32_t);
+  bytes += pack_.capacity() * sizeof(NeighbourData);
+  return bytes + grid_.memoryBytes() + list_.memoryBytes();
+}
 
 double FluidSolver::maxDensityFluctuation() const {
   const double rho0 = params_.referenceDensity;

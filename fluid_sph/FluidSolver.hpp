@@ -108,6 +108,9 @@ class FluidSolver {
   double frontPosition() const;
   /// Mean neighbours (fluid and wall) per fluid particle at the last search.
   double meanNeighbours() const { return list_.meanCount(); }
+  /// Bytes held by the particle arrays, the solver's per-particle scratch, the cell grid and
+  /// the neighbour list (vector capacities, not the resident set).
+  std::size_t memoryBytes() const;
   /// Σ m v over fluid particles [kg m/s].
   std::array<double, 2> totalMomentum() const;
   /// Throws NumericalError if a fluid value is not finite or a particle left the domain.
@@ -134,6 +137,12 @@ class FluidSolver {
   template <class K> void densityRatePassWith(const K& kernel);
   template <class K> void summationDensityWith(const K& kernel);
   template <class K> void forcePassWith(const K& kernel);
+  template <bool UseXsph, class K> void densityRateLoop(const K& kernel);
+  template <bool UseXsph, class K>
+  void densityRateRange(const K& kernel, std::size_t lo, std::size_t hi);
+  template <bool UseArt, int Clump, class K> void forceLoop(const K& kernel);
+  template <bool UseArt, int Clump, class K>
+  std::array<double, 2> forceRange(const K& kernel, std::size_t lo, std::size_t hi);
   template <class K> void boundaryPressureWith(const K& kernel);
   void updateStructureIndex();
   void removeStructureParticles();
@@ -150,6 +159,13 @@ class FluidSolver {
   ParticleSet ps_;
   neighbours::CellGrid grid_;
   NeighbourList list_;
+  // What the neighbour loops read of a neighbour j, packed into one cache line, refreshed
+  // before each loop (packNeighbours): one line per neighbour instead of one per array.
+  struct alignas(64) NeighbourData {
+    double x, y, vx, vy, rho, m, pOverRho2, fluid;  // fluid: 1 for a fluid particle, else 0
+  };
+  void packNeighbours();
+  std::vector<NeighbourData> pack_;
   std::vector<double> pOverRho2_, scratch_;
   std::vector<std::int64_t> scratchInt_;
   std::vector<std::int32_t> order_;

@@ -19,20 +19,26 @@ class Kernel_CubicSpline final : public Kernel {
       : h_(h), invH_(1.0 / h), c_(5.0 / (14.0 * std::numbers::pi * h * h)),
         g_(c_ / (h * h)) {}
 
+  // Branch-free (both pieces computed, then selected) so that the neighbour loops vectorise.
   double w(double r) const {
     const double q = r * invH_;
-    if (q >= 2.0) return 0.0;
-    const double a = 2.0 - q;
-    if (q >= 1.0) return c_ * a * a * a;
-    const double b = 1.0 - q;
-    return c_ * (a * a * a - 4.0 * b * b * b);
+    const double a = 2.0 - q, b = 1.0 - q;
+    const double outer = c_ * a * a * a;
+    const double inner = c_ * (a * a * a - 4.0 * b * b * b);
+    return q >= 2.0 ? 0.0 : (q >= 1.0 ? outer : inner);
+  }
+  /// W(r) without the support test (see Kernel_Wendland::wInside).
+  double wInside(double r) const {
+    const double q = r * invH_;
+    const double a = 2.0 - q, b = 1.0 - q;
+    return q >= 1.0 ? c_ * a * a * a : c_ * (a * a * a - 4.0 * b * b * b);
   }
   double gradFactor(double r) const {
     const double q = r * invH_;
-    if (q >= 2.0) return 0.0;
-    if (q < 1.0) return g_ * (9.0 * q - 12.0);
     const double a = 2.0 - q;
-    return -3.0 * g_ * a * a / q;
+    const double inner = g_ * (9.0 * q - 12.0);
+    const double outer = -3.0 * g_ * a * a / q;  // not selected at q = 0
+    return q >= 2.0 ? 0.0 : (q < 1.0 ? inner : outer);
   }
 
   std::string name() const override { return "cubic_spline"; }

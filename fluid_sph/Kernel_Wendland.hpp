@@ -16,19 +16,27 @@ class Kernel_Wendland final : public Kernel {
       : h_(h), invH_(1.0 / h), c_(7.0 / (64.0 * std::numbers::pi * h * h)),
         g_(-10.0 * c_ / (h * h)) {}
 
+  // Branch-free (value computed, then selected) so that the neighbour loops vectorise.
   /// W(r); r >= 0.
   double w(double r) const {
     const double q = r * invH_;
-    if (q >= 2.0) return 0.0;
+    const double a = 2.0 - q, a2 = a * a;
+    const double v = c_ * a2 * a2 * (1.0 + 2.0 * q);
+    return q >= 2.0 ? 0.0 : v;
+  }
+  /// W(r) without the support test, for r within the support (r < 2h); a caller whose term
+  /// is also multiplied by gradFactor(r) (0 beyond the support) gets exactly 0 there anyway.
+  double wInside(double r) const {
+    const double q = r * invH_;
     const double a = 2.0 - q, a2 = a * a;
     return c_ * a2 * a2 * (1.0 + 2.0 * q);
   }
   /// (dW/dr)/r.
   double gradFactor(double r) const {
     const double q = r * invH_;
-    if (q >= 2.0) return 0.0;
     const double a = 2.0 - q;
-    return g_ * a * a * a;
+    const double v = g_ * a * a * a;
+    return q >= 2.0 ? 0.0 : v;
   }
 
   std::string name() const override { return "wendland"; }

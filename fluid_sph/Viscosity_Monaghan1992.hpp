@@ -17,8 +17,8 @@ struct Viscosity_Monaghan1992 {
 
   /// Π_ij for v_ij · r_ij = vr and r_ij² = r2.
   double pi(double rhoI, double rhoJ, double vr, double r2) const {
-    if (vr >= 0.0) return 0.0;
-    return -alphaCh * vr / (r2 + eta2) * 2.0 / (rhoI + rhoJ);
+    const double v = -alphaCh * vr / (r2 + eta2) * 2.0 / (rhoI + rhoJ);
+    return vr < 0.0 ? v : 0.0;
   }
 };
 
