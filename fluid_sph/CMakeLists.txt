@@ -10,7 +10,6 @@ add_library(fluid_sph_lib
   FluidRun.cpp
   CoupledRun.cpp)
 target_include_directories(fluid_sph_lib PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fluid_sph_lib PUBLIC sphdem_common sphdem_case_participant OpenMP::OpenMP_CXX
 # The neighbour loops vectorise only if sqrt need not set errno and a computed-then-selected
 # value may be evaluated speculatively; neither changes a result bit. -ffp-contract=off: no
 # fused multiply-add, and no reassociation (no -ffast-math), so every build, every clone
@@ -29,6 +28,7 @@ option(SPHDEM_FLUID_CLONES "fluid_sph: AVX2 copies of the neighbour loops, picke
 if(SPHDEM_FLUID_CLONES)
   target_compile_definitions(fluid_sph_lib PRIVATE SPHDEM_FLUID_CLONES)
 endif()
+target_link_libraries(fluid_sph_lib PUBLIC sphdem_common sphdem_case_participant OpenMP::OpenMP_CXX
                       PRIVATE ${HDF5_C_LIBRARIES})
 
 add_executable(fluid_sph main.cpp)
