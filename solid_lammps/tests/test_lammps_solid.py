@@ -236,5 +236,56 @@ class CoupledRunTest(unittest.TestCase):
             shutil.rmtree(d, ignore_errors=True)
 
 
+def build_dir():
+    """The build directory of SPHDEM_COUPLER (BUILD/coupler/coupler), if it holds fluid_sph."""
+    coupler = os.environ.get("SPHDEM_COUPLER", "")
+    build = os.path.dirname(os.path.dirname(coupler)) if coupler else ""
+    return build if build and os.access(os.path.join(build, "fluid_sph", "fluid_sph"),
+                                        os.X_OK) else ""
+
+
+@unittest.skipUnless(build_dir() and lammps_available(),
+                     "needs SPHDEM_COUPLER beside a built fluid_sph, and python3-lammps")
+class RealFluidGateTest(unittest.TestCase):
+    """The first 2 ms (100 windows) of configs/elastic_gate_lammps.toml: fluid_sph, the coupler
+    and LAMMPS through scripts/run_coupled.sh. The blow-up this case had needs ~0.1 s to show
+    (scripts/validate_elastic_gate.py checks the whole run); EngineTest checks its cause."""
+
+    def test_the_lammps_gate_case_starts_under_its_hydrostatic_load(self):
+        root = os.path.dirname(HERE)
+        with open(os.path.join(root, "configs", "elastic_gate_lammps.toml")) as f:
+            text = f.read()
+        text = text.replace("end_time = 0.4\n", "end_time = 0.002\n", 1)
+        text = text.replace("frame_interval = 0.005\n", "frame_interval = 0.001\n", 1)
+        self.assertIn("end_time = 0.002", text)
+        d = tempfile.mkdtemp(prefix="lammps_gate_")
+        try:
+            case = os.path.join(d, "case.toml")
+            with open(case, "w") as f:
+                f.write(text)
+            run = os.path.join(d, "run")
+            r = subprocess.run([os.path.join(root, "scripts", "run_coupled.sh"), case, "--out",
+                                run, "--build", build_dir()], capture_output=True, text=True,
+                               timeout=60)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            import h5py
+            with h5py.File(os.path.join(run, "coupling.h5"), "r") as h5:
+                w = h5["windows"]
+                self.assertEqual(w["window"][:].tolist(), list(range(100)))
+                fx = w["force_x"][:]
+                self.assertLess(float(np.max(w["residual"][:])), 1e-9 * float(np.abs(fx).max()))
+                # rho g (H L - L^2/2) = 77.1 N per unit width at rest (as the solid_dem stack
+                # test: the two-layer moving boundary carries ~118 % of it at dp = 2 mm).
+                self.assertGreater(fx[0], 0.5 * 77.1)
+                self.assertLess(fx[0], 1.3 * 77.1)
+            with h5py.File(os.path.join(run, "solid_lammps.h5"), "r") as h5:
+                s = h5["series"]
+                self.assertEqual(len(s["time"]), 100)
+                self.assertGreater(float(s.attrs["final_tip_dx"]), 0.0)
+                self.assertTrue(np.all(np.isfinite(s["kinetic_energy"][:])))
+        finally:
+            shutil.rmtree(d, ignore_errors=True)
+
+
 if __name__ == "__main__":
     unittest.main()
