@@ -7,6 +7,7 @@ add_library(fluid_sph_lib
   NeighbourList.cpp
   FluidSolver.cpp
   FluidCheckpoint.cpp
+  HealthCheck.cpp
   FluidRun.cpp
   CoupledRun.cpp)
 target_include_directories(fluid_sph_lib PUBLIC ${PROJECT_SOURCE_DIR})

@@ -16,6 +16,7 @@
 #include "common/output/FrameWriter.hpp"
 #include "common/output/Schedule.hpp"
 #include "fluid_sph/FluidSolver.hpp"
+#include "fluid_sph/HealthCheck.hpp"
 
 namespace sphdem::fluid {
 
@@ -80,11 +81,11 @@ RunResult runCoupled(const std::string& path, const RunOptions& options) {
       }
       if (writer && frames.due(solver.time())) writeFrame(*writer, solver);
       if (probes.due(solver.time())) {
-        solver.checkState();
         maxFluct = std::max(maxFluct, solver.maxDensityFluctuation());
       }
       const double dt = std::min(participant.maxTimeStepSize(), solver.stableTimeStep());
       solver.step(dt);
+      checkFluidHealth(solver);  // a blow-up stops here; the catch below writes the last frame
       participant.advance(dt);
       if (participant.isWindowComplete()) {
         // 3. The window-averaged force on each solid particle, and the reaction on the fluid.

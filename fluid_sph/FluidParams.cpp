@@ -71,6 +71,9 @@ void declare(config::Schema& s, FluidParams& p) {
       "Steps between re-sorting particles in cell order (0: never)");
   s.real("probe_interval", p.probeInterval).unit("s").positive().doc(
       "Simulated time between diagnostic samples (front, density fluctuation) in the summary");
+  s.real("max_density_deviation", p.maxDensityDeviation).min(0).doc(
+      "A fluid particle with |ρ − ρ0|/ρ0 above this stops the run as a numerical blow-up "
+      "(checked every step with non-finite values and particles leaving the domain); 0 = off");
   s.real("front_band", p.frontBand).positive().doc(
       "Surge front: only particles within this many Δp of the bed count");
   s.integer("front_min_neighbours", p.frontMinNeighbours).min(0).doc(

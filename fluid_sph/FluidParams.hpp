@@ -51,6 +51,7 @@ struct FluidParams {
   // Performance and diagnostics.
   int sortInterval = 25;
   double probeInterval = 0.005;
+  double maxDensityDeviation = 0.5;  // |rho - rho0|/rho0 past this stops the run (blow-up)
   double frontBand = 3.0;       // in Δp above the bed
   int frontMinNeighbours = 4;   // fluid neighbours a front particle needs (not a splash)
   // Geometry.

@@ -15,6 +15,7 @@
 #include "common/output/FrameWriter.hpp"
 #include "common/output/Schedule.hpp"
 #include "fluid_sph/FluidSolver.hpp"
+#include "fluid_sph/HealthCheck.hpp"
 
 namespace sphdem::fluid {
 
@@ -119,7 +120,6 @@ RunResult runCase(const std::string& path, const RunOptions& options) {
       spdlog::debug("frame {} at t = {:.4f} s", writer->frameCount() - 1, solver.time());
     }
     if (probes.due(solver.time())) {
-      solver.checkState();
       const double fluct = solver.maxDensityFluctuation();
       maxFluct = std::max(maxFluct, fluct);
       probeT.push_back(solver.time());
@@ -139,6 +139,12 @@ RunResult runCase(const std::string& path, const RunOptions& options) {
                            std::to_string(solver.time()) + " s (step " +
                            std::to_string(solver.stepCount()) + "): the run became unstable");
     solver.step(dt);
+    try {
+      checkFluidHealth(solver);
+    } catch (const NumericalError&) {
+      if (writer) writeFrame(*writer, solver);  // the blown-up state, for inspection
+      throw;
+    }
     observe();
     progress.update(solver.time(), solver.stepCount());
   }

@@ -159,15 +159,7 @@ RunSummary runCoupled(const SolidCase& c, const config::CaseFile& file,
       const double dt = coupledSubstep(participant.maxTimeStepSize(), solver.stableTimeStep());
       solver.step(dt);
       participant.advance(dt);
-      if (solver.steps() % 1000 == 0) {
-        const auto& p = solver.particles();
-        for (std::size_t i = 0; i < p.size(); ++i)
-          if (!std::isfinite(p.ux[i]) || !std::isfinite(p.uy[i]))
-            throw NumericalError("solid: particle " + std::to_string(p.id[i]) +
-                                 " has a non-finite displacement at step " +
-                                 std::to_string(solver.steps()) + " (t = " +
-                                 std::to_string(solver.time()) + " s)");
-      }
+      if (solver.steps() % 1000 == 0) checkFinite(solver);
       progress.update(solver.time(), solver.steps());
     }
     participant.finalize();

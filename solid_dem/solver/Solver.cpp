@@ -214,12 +214,11 @@ void Solver::rebuildContacts() {
   const double cell = 2.0 * rmax + skin_;
   const double cells = (std::floor((xmax - xmin) / cell) + 1) * (std::floor((ymax - ymin) / cell) + 1);
   if (n > 0 && !(cells <= 16.0 * static_cast<double>(n) + 1e6)) {
-    const double cx = 0.5 * (xmin + xmax), cy = 0.5 * (ymin + ymax);
+    // The culprit: the particle furthest from where it started (the box's centre would not
+    // do: with one particle flung far, the box's first corner is as far from it).
     std::size_t far = 0;
     for (std::size_t i = 0; i < n; ++i)
-      if (!(std::hypot(scratchX_[i] - cx, scratchY_[i] - cy) <=
-            std::hypot(scratchX_[far] - cx, scratchY_[far] - cy)))
-        far = i;
+      if (!(std::hypot(p_.ux[i], p_.uy[i]) <= std::hypot(p_.ux[far], p_.uy[far]))) far = i;
     std::ostringstream m;
     m << "solid: particle " << p_.id[far] << " is at (" << scratchX_[far] << ", "
       << scratchY_[far] << ") m at step " << steps_ << " (t = " << time_ << " s): the particles "

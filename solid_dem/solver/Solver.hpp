@@ -202,4 +202,8 @@ class Solver {
   std::optional<BreakEvent> firstBreak_;
 };
 
+/// Throws NumericalError naming the first particle (id, reference position, displacement,
+/// velocity, spin) whose state is not finite, with the step and time (StandaloneRun.cpp).
+void checkFinite(const Solver& s);
+
 }  // namespace sphdem::solid

@@ -13,18 +13,21 @@
 
 namespace sphdem::solid {
 
-namespace {
 void checkFinite(const Solver& s) {
   const auto& p = s.particles();
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (!std::isfinite(p.ux[i]) || !std::isfinite(p.uy[i]) || !std::isfinite(p.omega[i]))
-      throw NumericalError("solid: particle " + std::to_string(p.id[i]) +
-                           " has a non-finite displacement or spin at step " +
-                           std::to_string(s.steps()) + " (t = " + std::to_string(s.time()) +
-                           " s); the time step is probably too large (lower "
-                           "[solid] time_step_safety)");
+    if (!std::isfinite(p.ux[i]) || !std::isfinite(p.uy[i]) || !std::isfinite(p.omega[i]) ||
+        !std::isfinite(p.vx[i]) || !std::isfinite(p.vy[i]))
+      throw NumericalError("solid: particle " + std::to_string(p.id[i]) + " (reference position " +
+                           std::to_string(p.x0[i]) + ", " + std::to_string(p.y0[i]) +
+                           " m) has a non-finite state at step " + std::to_string(s.steps()) +
+                           " (t = " + std::to_string(s.time()) + " s): displacement (" +
+                           std::to_string(p.ux[i]) + ", " + std::to_string(p.uy[i]) +
+                           ") m, velocity (" + std::to_string(p.vx[i]) + ", " +
+                           std::to_string(p.vy[i]) + ") m/s, spin " + std::to_string(p.omega[i]) +
+                           " rad/s; the time step is probably too large (lower [solid] "
+                           "time_step_safety)");
 }
-}  // namespace
 
 RunSummary runStandalone(const SolidCase& c, const RunOptions& options) {
   if (options.threads > 0) omp_set_num_threads(options.threads);
@@ -51,31 +54,36 @@ RunSummary runStandalone(const SolidCase& c, const RunOptions& options) {
   r.threads = omp_get_max_threads();
   r.massScale = c.solid.massScale;
   r.stopReason = "end_time";
-  while (true) {
-    if (writer && frames.due(solver.time())) writer->write(solver);
-    const double left = endTime - solver.time();
-    if (left <= 1e-12 * endTime) break;
-    const double dt = std::min(solver.stableTimeStep(), left);
-    solver.step(dt);
-    if (stop.atFirstBreak && solver.firstBreak()) {
-      r.stopReason = "first_break";
-      break;
-    }
-    if (solver.steps() % stop.checkInterval == 0) {
-      checkFinite(solver);
-      if (stop.atEquilibrium && solver.time() >= rampEnd) {
-        const double ratio = solver.unbalancedForceRatio();
-        if (solver.steps() % (50LL * stop.checkInterval) == 0)
-          spdlog::debug("solid: t = {:.6g} s, unbalanced force ratio {:.3e}", solver.time(), ratio);
-        if (ratio < stop.equilibriumRatio) {
-          r.stopReason = "equilibrium";
-          break;
+  try {
+    while (true) {
+      if (writer && frames.due(solver.time())) writer->write(solver);
+      const double left = endTime - solver.time();
+      if (left <= 1e-12 * endTime) break;
+      const double dt = std::min(solver.stableTimeStep(), left);
+      solver.step(dt);
+      if (stop.atFirstBreak && solver.firstBreak()) {
+        r.stopReason = "first_break";
+        break;
+      }
+      if (solver.steps() % stop.checkInterval == 0) {
+        checkFinite(solver);
+        if (stop.atEquilibrium && solver.time() >= rampEnd) {
+          const double ratio = solver.unbalancedForceRatio();
+          if (solver.steps() % (50LL * stop.checkInterval) == 0)
+            spdlog::debug("solid: t = {:.6g} s, unbalanced force ratio {:.3e}", solver.time(), ratio);
+          if (ratio < stop.equilibriumRatio) {
+            r.stopReason = "equilibrium";
+            break;
+          }
         }
       }
+      progress.update(solver.time(), solver.steps());
     }
-    progress.update(solver.time(), solver.steps());
+    checkFinite(solver);
+  } catch (const NumericalError&) {
+    if (writer) writer->write(solver);  // the blown-up state, for inspection
+    throw;
   }
-  checkFinite(solver);
   r.unbalancedRatio = solver.unbalancedForceRatio();
   r.equilibrium = r.unbalancedRatio < stop.equilibriumRatio;
   r.wallSeconds = progress.elapsed();

@@ -22,3 +22,11 @@ add_test(NAME integration.faults
 set_tests_properties(integration.faults PROPERTIES
   ENVIRONMENT "SPHDEM_BUILD=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1"
   TIMEOUT 400 LABELS integration)
+
+# Numerical blow-up: the step, particle, position and quantity named; the last frame written.
+add_test(NAME integration.blowup
+         COMMAND /usr/bin/python3 -m unittest -v test_blowup
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(integration.blowup PROPERTIES
+  ENVIRONMENT "SPHDEM_BUILD=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1"
+  TIMEOUT 300 LABELS integration)
