@@ -12,7 +12,7 @@ struct CouplingSettings {
   double window = 1e-4;              // s
   std::string scheme = "serial_explicit";
   std::string endpoint = "ipc";      // "ipc" = ipc://<run dir>/coupler.ipc, or a full ZeroMQ URL
-  double timeout = 5.0;              // s, a peer silent this long is dead
+  double timeout = 4.0;              // s, a peer silent this long is dead (all stop within 5 s)
   double heartbeatInterval = 0.5;    // s, "alive" messages while computing or waiting
   double connectTimeout = 60.0;      // s, deadline of the handshake (start-up)
   bool recordMessages = false;       // keep every message for replay

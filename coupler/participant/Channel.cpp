@@ -118,7 +118,9 @@ Channel::Channel(Kind kind, const std::string& endpoint, const std::string& iden
     : context_(std::make_unique<zmq::context_t>(1)), kind_(kind), endpoint_(endpoint) {
   socket_ = std::make_unique<zmq::socket_t>(
       *context_, kind == Kind::Router ? zmq::socket_type::router : zmq::socket_type::dealer);
-  socket_->set(zmq::sockopt::linger, 1000);  // let a final Stop/Goodbye leave on close (bounded)
+  // Let a final Stop/Goodbye/Error leave on close, but not for long: the peer may be dead, and
+  // this wait is part of the time the survivors take to stop (proto/README.md §4).
+  socket_->set(zmq::sockopt::linger, 200);
   // A peer sending more than this is disconnected by ZeroMQ (bounded memory); up to it, a
   // frame over kMaxMessageBytes is refused by decodeEnvelope() with its size.
   socket_->set(zmq::sockopt::maxmsgsize, static_cast<int64_t>(kTransportLimitBytes));

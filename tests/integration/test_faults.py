@@ -12,6 +12,7 @@ import os
 import shutil
 import signal
 import subprocess
+import sys
 import tempfile
 import time
 import unittest
@@ -132,6 +133,8 @@ class KillTest(unittest.TestCase):
             if proc.poll() is None:
                 proc.kill()
         self.assertEqual(set(stopped), set(survivors), f"still running 30 s after the kill: {stopped}")
+        print(f"\nkill -9 {victim}: " + ", ".join(f"{s} stopped after {t:.2f} s" for s, t in stopped.items()),
+              file=sys.stderr)
         for s, t in stopped.items():
             self.assertLess(t, STOP_BOUND, f"the {s} took {t:.2f} s to stop after the {victim} died")
         self.assertNotEqual(proc.returncode, 0)
