@@ -10,6 +10,11 @@
 #else
 #define SPHDEM_LIST_CLONES
 #endif
+#if defined(__GNUC__)
+#define SPHDEM_INLINE __attribute__((always_inline))
+#else
+#define SPHDEM_INLINE
+#endif
 
 namespace sphdem::fluid {
 
@@ -32,14 +37,15 @@ SPHDEM_LIST_CLONES NeighbourList::Totals NeighbourList::buildRange(const Inputs&
       counts_[i] = 0;
       continue;
     }
+    std::int32_t rb[3], re[3];
+    const int ranges = in.grid->candidateRanges(i, rb, re);
     std::size_t candidates = 0;
-    in.grid->forEachCandidateRange(i, [&](std::int32_t b, std::int32_t e) {
-      candidates += static_cast<std::size_t>(e - b);
-    });
+    for (int r = 0; r < ranges; ++r) candidates += static_cast<std::size_t>(re[r] - rb[r]);
     if (used + candidates > seg.size())  // grows during the first steps only
       seg.resize(std::max(seg.size() + seg.size() / 2, used + candidates + 24 * (hi - i)));
     std::int32_t* out = seg.data() + used;
-    const std::size_t c = listOne(in, i, fluid, out);
+    std::size_t c = 0;
+    for (int r = 0; r < ranges; ++r) c = listRun(in, i, fluid, rb[r], re[r], out, c);
     counts_[i] = static_cast<std::int32_t>(c);
     used += c;
     t.maxCount = std::max(t.maxCount, static_cast<int>(c));
@@ -60,45 +66,44 @@ SPHDEM_LIST_CLONES NeighbourList::Totals NeighbourList::buildRange(const Inputs&
 // Two stages per run of candidates: the distance test in a loop the compiler vectorises, then
 // a branch-free compaction (a branch on the hit is mispredicted on most of the 2/3 of
 // candidates that miss); the particle itself is skipped by position, not tested for.
-inline std::size_t NeighbourList::listOne(const Inputs& in, std::size_t i, bool fluid,
-                                          std::int32_t* out) {
-  const double xi = in.x[in.rank[i]], yi = in.y[in.rank[i]];
+SPHDEM_INLINE inline std::size_t NeighbourList::listRun(const Inputs& in, std::size_t i,
+                                                        bool fluid, std::int32_t b,
+                                                        std::int32_t e, std::int32_t* out,
+                                                        std::size_t c) {
   const std::int32_t self = in.rank[i];
-  std::size_t c = 0;
-  in.grid->forEachCandidateRange(i, [&](std::int32_t b, std::int32_t e) {
-    for (std::int32_t k0 = b; k0 < e; k0 += kRun) {
-      const std::int32_t len = std::min(kRun, e - k0);
-      alignas(64) double r2[kRun];
-      const double* xk = in.x + k0;
-      const double* yk = in.y + k0;
-      for (std::int32_t q = 0; q < len; ++q) {
-        const double dx = xi - xk[q], dy = yi - yk[q];
-        r2[q] = dx * dx + dy * dy;
-      }
-      const std::int32_t* sk = in.sorted + k0;
-      const std::int32_t* fk = in.fluid + k0;
-      auto compact = [&](std::int32_t q0, std::int32_t q1) {
-        if (fluid) {
-          for (std::int32_t q = q0; q < q1; ++q) {
-            out[c] = sk[q];
-            c += static_cast<std::size_t>(r2[q] < in.r2max);
-          }
-        } else {  // walls and structure list fluid neighbours only
-          for (std::int32_t q = q0; q < q1; ++q) {
-            out[c] = sk[q];
-            c += static_cast<std::size_t>((r2[q] < in.r2max) & (fk[q] != 0));
-          }
-        }
-      };
-      const std::int32_t qs = self - k0;
-      if (qs >= 0 && qs < len) {
-        compact(0, qs);
-        compact(qs + 1, len);
-      } else {
-        compact(0, len);
-      }
+  const double xi = in.x[self], yi = in.y[self];
+  for (std::int32_t k0 = b; k0 < e; k0 += kRun) {
+    const std::int32_t len = std::min(kRun, e - k0);
+    alignas(64) double r2[kRun];
+    const double* xk = in.x + k0;
+    const double* yk = in.y + k0;
+    for (std::int32_t q = 0; q < len; ++q) {
+      const double dx = xi - xk[q], dy = yi - yk[q];
+      r2[q] = dx * dx + dy * dy;
     }
-  });
+    const std::int32_t* sk = in.sorted + k0;
+    const std::int32_t* fk = in.fluid + k0;
+    auto compact = [&](std::int32_t q0, std::int32_t q1) SPHDEM_INLINE {
+      if (fluid) {
+        for (std::int32_t q = q0; q < q1; ++q) {
+          out[c] = sk[q];
+          c += static_cast<std::size_t>(r2[q] < in.r2max);
+        }
+      } else {  // walls and structure list fluid neighbours only
+        for (std::int32_t q = q0; q < q1; ++q) {
+          out[c] = sk[q];
+          c += static_cast<std::size_t>((r2[q] < in.r2max) & (fk[q] != 0));
+        }
+      }
+    };
+    const std::int32_t qs = self - k0;
+    if (qs >= 0 && qs < len) {
+      compact(0, qs);
+      compact(qs + 1, len);
+    } else {
+      compact(0, len);
+    }
+  }
   return c;
 }
 

@@ -51,7 +51,10 @@ class NeighbourList {
   };
   Totals buildRange(const Inputs& in, std::size_t lo, std::size_t hi,
                     std::vector<std::int32_t>& seg);
-  static std::size_t listOne(const Inputs& in, std::size_t i, bool fluid, std::int32_t* out);
+  /// Appends to out[c...] the neighbours of i among cell-order positions [b, e); returns the
+  /// new count.
+  static std::size_t listRun(const Inputs& in, std::size_t i, bool fluid, std::int32_t b,
+                             std::int32_t e, std::int32_t* out, std::size_t c);
 
   std::vector<const std::int32_t*> begin_;
   std::vector<std::int32_t> counts_;

@@ -70,6 +70,14 @@ class CellGrid {
         cellStart_[static_cast<std::size_t>(yy * nx_ + xhi) + 1]);
   }
 
+  /// forEachCandidateRange's ranges written out: returns how many (0 to 3) went into
+  /// begin[] / end[].
+  int candidateRanges(std::size_t i, std::int32_t (&begin)[3], std::int32_t (&end)[3]) const {
+    int r = 0;
+    forEachCandidateRange(i, [&](std::int32_t b, std::int32_t e) { begin[r] = b, end[r++] = e; });
+    return r;
+  }
+
   /// Calls f(j) for every point j in the cells that may hold a point within the cell size of
   /// (px, py) — for queries from points that are not in the grid.
   template <class F>
