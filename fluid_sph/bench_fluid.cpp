@@ -1,13 +1,23 @@
 // bench_fluid: the dam-break geometry (Koshizuka & Oka) at a given total particle count, run for
 // a fixed number of steps on 1 and 2 threads; prints particle-steps/s (fluid and wall particles
-// counted) and neighbours per fluid particle.
-//   bench_fluid [--sizes 20000,80000,320000] [--particle-steps 2e7] [--threads 1,2] [--json F]
+// counted), neighbours per fluid particle and bytes per particle (the capacities of the solver's
+// particle arrays, scratch, cell grid and neighbour list, FluidSolver::memoryBytes(), divided by
+// the particle count: not the resident set), and particle-steps per CPU second (all threads'
+// CPU time). --checksum also prints a hash of the final state
+// (positions, velocities, densities, pressures in id order): a change that keeps the physics
+// bit for bit keeps it.
+//   bench_fluid [--sizes 20000,80000,320000,1300000] [--particle-steps 2e7] [--threads 1,2]
+//               [--json F] [--checksum]
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <numeric>
 #include <fstream>
 
 #include "fluid_sph/FluidSolver.hpp"
@@ -33,22 +43,48 @@ double spacingFor(double n) {
   return (b + std::sqrt(b * b + 4 * n * a)) / (2 * n);
 }
 
+// CPU time of the whole process (all threads) [s]: on a loaded machine, steps per CPU second
+// on one thread is the one-core rate the wall clock cannot show.
+double cpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// FNV-1a over the bits of every particle's state, in id order.
+std::uint64_t stateHash(const ParticleSet& ps) {
+  std::vector<std::size_t> byId(ps.size());
+  std::iota(byId.begin(), byId.end(), std::size_t{0});
+  std::sort(byId.begin(), byId.end(), [&](auto a, auto b) { return ps.id[a] < ps.id[b]; });
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::size_t i : byId)
+    for (const auto* a : {&ps.x, &ps.y, &ps.vx, &ps.vy, &ps.rho, &ps.p}) {
+      std::uint64_t bits;
+      std::memcpy(&bits, &(*a)[i], sizeof bits);
+      for (int b = 0; b < 8; ++b) h = (h ^ ((bits >> (8 * b)) & 0xff)) * 1099511628211ull;
+    }
+  return h;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"bench_fluid: fluid_sph throughput on the dam break"};
-  std::vector<double> sizes{20000, 80000, 320000};
+  std::vector<double> sizes{20000, 80000, 320000, 1300000};
   std::vector<int> threads{1, 2};
   double particleSteps = 2e7;
   std::string json;
+  bool checksum = false;
   app.add_option("--sizes", sizes, "Total particle counts")->delimiter(',');
   app.add_option("--threads", threads, "Thread counts")->delimiter(',');
   app.add_option("--particle-steps", particleSteps, "Work per measurement (steps = this / N)");
   app.add_option("--json", json, "Also write the results as JSON here");
+  app.add_flag("--checksum", checksum, "Also print a hash of the final state");
   CLI11_PARSE(app, argc, argv);
 
-  std::printf("%10s %8s %8s %7s %8s %14s %12s %9s\n", "particles", "fluid", "dp[mm]", "threads",
-              "steps", "part-steps/s", "neighbours", "speedup");
+  std::printf("%10s %8s %8s %7s %8s %14s %12s %9s %10s %14s%s\n", "particles", "fluid",
+              "dp[mm]", "threads", "steps", "part-steps/s", "neighbours", "speedup",
+              "bytes/part", "per CPU s", checksum ? "  state hash" : "");
   std::string rows;
   for (double n : sizes) {
     const FluidParams p = damBreak(spacingFor(n));
@@ -61,21 +97,28 @@ int main(int argc, char** argv) {
       const auto total = static_cast<double>(s.particles().size());
       const int steps = std::max(10, static_cast<int>(particleSteps / total));
       const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = cpuSeconds();
       for (int k = 0; k < steps; ++k) s.step(dt);
       const double secs =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double cpu = cpuSeconds() - c0;
       const double rate = total * steps / secs;
       if (t == threads.front()) base = rate;
-      std::printf("%10.0f %8zu %8.3f %7d %8d %14.3e %12.1f %9.2f\n", total,
+      const double bytes = static_cast<double>(s.memoryBytes()) / total;
+      const double cpuRate = total * steps / cpu;
+      std::printf("%10.0f %8zu %8.3f %7d %8d %14.3e %12.1f %9.2f %10.0f %14.3e", total,
                   s.particles().count(Kind::Fluid), 1e3 * p.spacing, t, steps, rate,
-                  s.meanNeighbours(), rate / base);
+                  s.meanNeighbours(), rate / base, bytes, cpuRate);
+      if (checksum) std::printf("  %016llx", static_cast<unsigned long long>(stateHash(s.particles())));
+      std::printf("\n");
       std::fflush(stdout);
       char buf[400];
       std::snprintf(buf, sizeof buf,
                     "%s    {\"particles\": %.0f, \"fluid\": %zu, \"dp\": %.6g, \"threads\": %d, "
-                    "\"steps\": %d, \"particle_steps_per_s\": %.6g, \"neighbours\": %.3f}",
+                    "\"steps\": %d, \"particle_steps_per_s\": %.6g, \"neighbours\": %.3f, "
+                    "\"bytes_per_particle\": %.1f, \"particle_steps_per_cpu_s\": %.6g}",
                     rows.empty() ? "" : ",\n", total, s.particles().count(Kind::Fluid),
-                    p.spacing, t, steps, rate, s.meanNeighbours());
+                    p.spacing, t, steps, rate, s.meanNeighbours(), bytes, cpuRate);
       rows += buf;
     }
   }

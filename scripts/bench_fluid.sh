@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
-# fluid_sph throughput: the dam break at ~20k, 80k and 320k particles, fixed work per point,
-# on 1 and 2 threads. Prints particle-steps/s (fluid + wall particles) and neighbours per fluid
-# particle; writes runs/bench/fluid.json. BENCH_FLUID=path overrides the binary. Extra
-# arguments go to bench_fluid (e.g. --sizes 20000 --particle-steps 1e7).
+# fluid_sph throughput: the dam break at ~20k, 80k, 320k and 1.3M particles, fixed work per
+# point, on 1 and 2 threads. Prints particle-steps/s (fluid + wall particles), neighbours per
+# fluid particle, bytes per particle (capacities of the particle arrays, scratch, cell grid and
+# neighbour list) and particle-steps per CPU second; writes runs/bench/fluid.json.
+# BENCH_FLUID=path overrides the binary. Extra arguments go to bench_fluid (e.g. --sizes 20000
+# --particle-steps 1e7, --checksum). On a shared machine, OMP_WAIT_POLICY=passive keeps idle
+# threads from spinning against other processes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=${BENCH_FLUID:-build/fluid_sph/bench_fluid}
