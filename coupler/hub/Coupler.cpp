@@ -109,7 +109,10 @@ void Coupler::sendHeartbeat(const std::string& peer) {
   v1::Envelope e;
   e.mutable_heartbeat()->set_time(0.0);
   try {
-    channel_->send(e, peer, /*dontWait=*/true);
+    // A full queue means the peer is alive but busy (it reads once per heartbeat interval
+    // while it computes): this heartbeat is skipped, not taken for a death.
+    if (!channel_->send(e, peer, /*dontWait=*/true))
+      spdlog::debug("heartbeat to the {} skipped: its queue is full", peer);
   } catch (const PeerError&) {
     throw PeerError("coupler: lost the connection to the " + peer + " (" +
                     (peer == "fluid" ? fluidName_ : solidName_) + "): it exited or was killed");

@@ -153,9 +153,12 @@ Channel::Channel(Kind kind, const std::string& endpoint, const std::string& iden
 
 Channel::~Channel() = default;
 
-void Channel::send(v1::Envelope& e, const std::string& to, bool dontWait) {
+bool Channel::send(v1::Envelope& e, const std::string& to, bool dontWait) {
   e.set_protocol_version(kProtocolVersion);
-  e.set_sequence(++sentSequence_[to]);  // per receiver: each peer sees 1, 2, 3, ...
+  // Per receiver: each peer sees 1, 2, 3, ...; counted only once the message has gone, so a
+  // skipped (queue-full) heartbeat leaves no gap.
+  std::uint64_t& sequence = sentSequence_[to];
+  e.set_sequence(sequence + 1);
   // Serialize straight into the frame: an intermediate std::string costs a zero-fill (resize)
   // and zmq_send's copy of every byte, which for a 100 k-particle state is 5 MB each.
   const std::size_t size = e.ByteSizeLong();
@@ -163,17 +166,20 @@ void Channel::send(v1::Envelope& e, const std::string& to, bool dontWait) {
   e.SerializeWithCachedSizesToArray(static_cast<std::uint8_t*>(frame.data()));
   try {
     const auto flags = dontWait ? zmq::send_flags::dontwait : zmq::send_flags::none;
+    // With dontWait, a full queue (the peer is alive but not reading yet) sends nothing and
+    // returns false; a peer that is gone throws (EHOSTUNREACH, router_mandatory).
     if (kind_ == Kind::Router) {
-      if (!socket_->send(zmq::buffer(to), zmq::send_flags::sndmore | flags))
-        throw zmq::error_t();  // EAGAIN: the peer's queue is full
+      if (!socket_->send(zmq::buffer(to), zmq::send_flags::sndmore | flags)) return false;
     }
-    if (!socket_->send(frame, flags)) throw zmq::error_t();
+    if (!socket_->send(frame, flags)) return false;
   } catch (const zmq::error_t& err) {
     throw PeerError("cannot send " + bodyName(e) + (to.empty() ? "" : " to the " + to) + ": " +
                     err.what() + (kind_ == Kind::Router ? " (is it still connected?)" : ""));
   }
+  ++sequence;
   bytesSent_ += size;
   lastSend_ = std::chrono::steady_clock::now();
+  return true;
 }
 
 double Channel::secondsSinceSend() const {

@@ -40,8 +40,10 @@ class Channel {
   Channel& operator=(const Channel&) = delete;
 
   /// Stamps protocol version and sequence number and sends. `to` is the routing id (Router).
-  /// With `dontWait`, a full queue is an error instead of a wait (PeerError).
-  void send(v1::Envelope& e, const std::string& to = {}, bool dontWait = false);
+  /// Sends `e` (to peer `to` on the ROUTER). Throws PeerError if that peer is not connected.
+  /// With `dontWait`, a full queue (a live peer that has not read for a while) sends nothing
+  /// and returns false instead of waiting; otherwise it returns true.
+  bool send(v1::Envelope& e, const std::string& to = {}, bool dontWait = false);
   /// Waits at most `timeout` for one message. Returns nullopt on timeout. Throws
   /// CouplingError on a frame that is not a valid Envelope (naming the sender and size), on
   /// more than one frame, and on a sequence number that is not larger than the sender's

@@ -29,9 +29,10 @@ CASE = os.path.join(HERE, "gate_tiny.toml")
 TIMEOUT = 2.0
 # A dead peer is noticed at most TIMEOUT after the last message it sent (a kill -9 sends
 # nothing more), and a side that computes looks for the coupler's Stop once per heartbeat
-# interval; writing the last frame and exiting take well under a second on this case. So
-# every survivor must be gone TIMEOUT + 1.5 s after the kill.
-STOP_BOUND = TIMEOUT + 1.5
+# interval; writing the last frame and exiting take well under a second on this case (measured
+# 2.2-2.3 s in all for a killed coupler, 0.05-0.5 s for a killed side). The bound leaves room
+# for a loaded CI machine and is still inside the 5 s: TIMEOUT + 2.5 s.
+STOP_BOUND = TIMEOUT + 2.5
 
 
 def case_text(end_time, checkpoint_interval=0.0):
