@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 #include "Protocol.hpp"
 
@@ -91,6 +92,11 @@ void validate(const InterfaceState& s, const std::string& from) {
       throw CouplingError(std::string(msg) + " from the " + from + ": 'radius' of particle id " +
                           std::to_string(s.ids[k]) + " is " + number(s.radius[k]) +
                           "; radii must be > 0");
+  // Unique ids. Our solid sends them in increasing order: strictly increasing proves it in one
+  // pass; only another order needs the sort (callgrind: the copy and sort were 17 % of a
+  // 100 k-particle exchange, done three times per window).
+  if (std::adjacent_find(s.ids.begin(), s.ids.end(), std::greater_equal<>()) == s.ids.end())
+    return;
   std::vector<std::int64_t> sorted = s.ids;
   std::sort(sorted.begin(), sorted.end());
   auto dup = std::adjacent_find(sorted.begin(), sorted.end());

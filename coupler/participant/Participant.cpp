@@ -155,10 +155,9 @@ void Participant::writeState(const InterfaceState& state) {
   validate(state, std::string("local solid (") + options_.name + ")");
   v1::Envelope e;
   auto* m = e.mutable_state();
-  InterfaceState s = state;
-  s.window = window_;
-  s.time = time();
-  toMessage(s, *m);
+  toMessage(state, *m);  // straight into the message (a copy of the state cost a 5 MB memcpy at 100 k)
+  m->set_window(window_);
+  m->set_time(time());
   sinceLast_.computeSeconds += secondsSince(lastMark_);
   lastMark_ = Clock::now();
   m->set_compute_s(sinceLast_.computeSeconds);
