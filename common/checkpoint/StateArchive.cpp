@@ -138,7 +138,10 @@ void StateArchive::write(const std::string& path) const {
   hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (file < 0) throw IoError(tmp + ": cannot create the checkpoint file (is the directory writable?)");
   for (const auto& [name, entry] : entries_) {
-    const bool ok = std::visit([&](const auto& v) { return writeOne(file, name, v); }, entry);
+    // (a plain reference: clang 14, which scripts/fuzz.sh uses, cannot capture a structured
+    // binding)
+    const std::string& key = name;
+    const bool ok = std::visit([&](const auto& v) { return writeOne(file, key, v); }, entry);
     if (!ok) {
       H5Fclose(file);
       std::remove(tmp.c_str());
