@@ -2,7 +2,10 @@
 // next (common/checkpoint/StateArchive.hpp), so a restored solver continues bit for bit. The
 // neighbour list, cell grid and per-step scratch are rebuilt from positions by the next step
 // and are not saved; the parameters come from the case. Particles are saved in their current
-// (cell-sorted) order, which is part of the state: the sums run in that order.
+// (cell-sorted) order, which is part of the state: the sums run in that order. The neighbour
+// list is not saved: checkpoints are taken at coupling-window starts, where the next call is
+// setStructureParticles(), which marks the solver dirty_ so that step() rebuilds the list first
+// (from the restored positions, without re-sorting) — as the uninterrupted run does there.
 #include <algorithm>
 
 #include "common/Error.hpp"
