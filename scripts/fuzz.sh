@@ -14,9 +14,11 @@ SEED_BUILD=${SEED_BUILD:-build}
 FUZZ_DIR=$BUILD_DIR/fuzzing
 TARGETS=(fuzz_envelope fuzz_config)
 
+# SPHDEM_FLUID_CLONES=OFF: clang 14 emits no resolver for target_clones on templates (the
+# AVX2 copies of fluid_sph's loops), so fuzz_config would not link; parsing does not need them.
 if [ ! -f "$BUILD_DIR/build.ninja" ]; then
   CC=clang CXX=clang++ cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DSPHDEM_FUZZ=ON -DSPHDEM_BUILD_TESTS=OFF
+    -DSPHDEM_FUZZ=ON -DSPHDEM_BUILD_TESTS=OFF -DSPHDEM_FLUID_CLONES=OFF
 fi
 nice cmake --build "$BUILD_DIR" -j "$(nproc)" --target "${TARGETS[@]}" sphdem_proto_python
 
