@@ -84,18 +84,18 @@ void Coupler::receiveFrom(const std::string& from, int expected, const char* wha
     if (!r) continue;
     auto& e = r->envelope;
     if (e.protocol_version() != kProtocolVersion)
-      throw CouplingError("coupler: the " + r->from + " sent protocol version " +
+      throw CouplingError("coupler: the " + printableId(r->from) + " sent protocol version " +
                           std::to_string(e.protocol_version()) + ", expected " +
                           std::to_string(kProtocolVersion));
     if (e.body_case() == v1::Envelope::kError)
-      throw PeerError("coupler: the " + r->from + " (" + e.error().participant() +
+      throw PeerError("coupler: the " + printableId(r->from) + " (" + e.error().participant() +
                       ") failed: " + e.error().reason());
     if (e.body_case() == v1::Envelope::kHeartbeat) {
       if (r->from == from) deadline = Clock::now() + timeout;
       continue;
     }
     if (r->from != from)
-      throw CouplingError("coupler: unexpected " + bodyName(e) + " from the " + r->from +
+      throw CouplingError("coupler: unexpected " + bodyName(e) + " from the " + printableId(r->from) +
                           " while waiting for " + what + " from the " + from);
     if (static_cast<int>(e.body_case()) != expected)
       throw CouplingError("coupler: expected " + std::string(what) + " from the " + from +
@@ -152,7 +152,7 @@ void Coupler::handshake() {
         channel_->send(e, r->from);
       } catch (...) {
       }
-      throw CouplingError("coupler: refused the " + r->from + ": " + why);
+      throw CouplingError("coupler: refused the " + printableId(r->from) + ": " + why);
     };
     const auto& e = r->envelope;
     if (e.protocol_version() != kProtocolVersion)
@@ -164,7 +164,7 @@ void Coupler::handshake() {
     const auto& h = e.hello();
     std::string role = roleOf(h.role());
     if (role != r->from)
-      refuse("role '" + role + "' does not match the connection's routing id '" + r->from +
+      refuse("role '" + role + "' does not match the connection's routing id '" + printableId(r->from) +
              "' (must be 'fluid' or 'solid')");
     if ((role == "fluid" && seenFluid) || (role == "solid" && seenSolid))
       refuse("a " + role + " participant is already connected");
@@ -235,14 +235,14 @@ void Coupler::awaitCheckpoints(std::uint64_t n) {
     if (!r) continue;
     auto& e = r->envelope;
     if (e.protocol_version() != kProtocolVersion)
-      throw CouplingError("coupler: the " + r->from + " sent protocol version " +
+      throw CouplingError("coupler: the " + printableId(r->from) + " sent protocol version " +
                           std::to_string(e.protocol_version()) + ", expected " +
                           std::to_string(kProtocolVersion));
     if (e.body_case() == v1::Envelope::kError)
-      throw PeerError("coupler: the " + r->from + " (" + e.error().participant() +
+      throw PeerError("coupler: the " + printableId(r->from) + " (" + e.error().participant() +
                       ") failed: " + e.error().reason());
     if (r->from != "fluid" && r->from != "solid")
-      throw CouplingError("coupler: a message from an unknown peer '" + r->from + "'");
+      throw CouplingError("coupler: a message from an unknown peer '" + printableId(r->from) + "'");
     const int k = r->from == "fluid" ? 0 : 1;
     if (e.body_case() == v1::Envelope::kHeartbeat) {
       deadline = Clock::now() + timeout;
@@ -250,7 +250,7 @@ void Coupler::awaitCheckpoints(std::uint64_t n) {
     }
     if (e.body_case() == v1::Envelope::kCheckpointDone && !done[k]) {
       if (e.checkpoint_done().window() != n)
-        throw CouplingError("coupler: CheckpointDone from the " + r->from + " is for window " +
+        throw CouplingError("coupler: CheckpointDone from the " + printableId(r->from) + " is for window " +
                             std::to_string(e.checkpoint_done().window()) + ", expected " +
                             std::to_string(n));
       done[k] = true;
@@ -262,7 +262,7 @@ void Coupler::awaitCheckpoints(std::uint64_t n) {
       continue;
     }
     throw CouplingError("coupler: expected CheckpointDone of window " + std::to_string(n) +
-                        " from the " + r->from + ", got " + bodyName(e) + " (messages out of order)");
+                        " from the " + printableId(r->from) + ", got " + bodyName(e) + " (messages out of order)");
   }
   CouplerCheckpoint c;
   c.window = n;
@@ -334,13 +334,17 @@ void Coupler::farewell() {
                       (!done[0] ? "fluid (" + fluidName_ + ")" : "solid (" + solidName_ + ")") +
                       " within " + formatSeconds(options_.timeoutSeconds) + " s after the last window");
     const auto& e = r->envelope;
+    if (e.protocol_version() != kProtocolVersion)
+      throw CouplingError("coupler: the " + printableId(r->from) + " sent protocol version " +
+                          std::to_string(e.protocol_version()) + ", expected " +
+                          std::to_string(kProtocolVersion));
     if (e.body_case() == v1::Envelope::kHeartbeat) continue;
     if (e.body_case() == v1::Envelope::kError)
-      throw PeerError("coupler: the " + r->from + " (" + e.error().participant() +
+      throw PeerError("coupler: the " + printableId(r->from) + " (" + e.error().participant() +
                       ") failed: " + e.error().reason());
     if (e.body_case() != v1::Envelope::kGoodbye || (r->from != "fluid" && r->from != "solid"))
       throw CouplingError("coupler: expected Goodbye after the last window, got " + bodyName(e) +
-                          " from the " + r->from);
+                          " from the " + printableId(r->from));
     done[r->from == "fluid" ? 0 : 1] = true;
     if (record_) {
       record_->setAttribute(r->from + "_compute_s", e.goodbye().compute_s());
