@@ -19,6 +19,23 @@ std::string roleOf(v1::Role r) {
   return r == v1::ROLE_FLUID ? "fluid" : r == v1::ROLE_SOLID ? "solid" : "unspecified";
 }
 
+std::chrono::milliseconds millis(double seconds) {
+  return std::chrono::milliseconds(static_cast<long long>(std::llround(seconds * 1000.0)));
+}
+
+/// What every receive after the handshake refuses: another protocol version, and an Error
+/// (the sender failed).
+void refuseVersionOrError(const Received& r) {
+  const auto& e = r.envelope;
+  if (e.protocol_version() != kProtocolVersion)
+    throw CouplingError("coupler: the " + printableId(r.from) + " sent protocol version " +
+                        std::to_string(e.protocol_version()) + ", expected " +
+                        std::to_string(kProtocolVersion));
+  if (e.body_case() == v1::Envelope::kError)
+    throw PeerError("coupler: the " + printableId(r.from) + " (" + e.error().participant() +
+                    ") failed: " + e.error().reason());
+}
+
 }  // namespace
 
 std::uint64_t windowCount(double start, double end, double window) {
@@ -52,10 +69,8 @@ void Coupler::stopAll(const std::string& reason) noexcept {
 void Coupler::receiveFrom(const std::string& from, int expected, const char* what, void* out,
                           bool heartbeatOther) {
   auto* envelope = static_cast<v1::Envelope*>(out);
-  const auto timeout = std::chrono::milliseconds(
-      static_cast<long long>(std::llround(options_.timeoutSeconds * 1000.0)));
-  const auto slice = std::chrono::milliseconds(
-      std::max(1LL, static_cast<long long>(std::llround(options_.heartbeatSeconds * 1000.0))));
+  const auto timeout = millis(options_.timeoutSeconds);
+  const auto slice = std::max(millis(options_.heartbeatSeconds), std::chrono::milliseconds(1));
   auto deadline = Clock::now() + timeout;
   if (from == "solid" && pendingSolid_) {  // sent ahead while we waited for the fluid
     v1::Envelope e = std::move(*pendingSolid_);
@@ -83,13 +98,7 @@ void Coupler::receiveFrom(const std::string& from, int expected, const char* wha
     }
     if (!r) continue;
     auto& e = r->envelope;
-    if (e.protocol_version() != kProtocolVersion)
-      throw CouplingError("coupler: the " + printableId(r->from) + " sent protocol version " +
-                          std::to_string(e.protocol_version()) + ", expected " +
-                          std::to_string(kProtocolVersion));
-    if (e.body_case() == v1::Envelope::kError)
-      throw PeerError("coupler: the " + printableId(r->from) + " (" + e.error().participant() +
-                      ") failed: " + e.error().reason());
+    refuseVersionOrError(*r);
     if (e.body_case() == v1::Envelope::kHeartbeat) {
       if (r->from == from) deadline = Clock::now() + timeout;
       continue;
@@ -131,8 +140,7 @@ void Coupler::sendTo(const std::string& peer, v1::Envelope& e) {
 
 void Coupler::handshake() {
   bool seenFluid = false, seenSolid = false;
-  const auto timeout = std::chrono::milliseconds(
-      static_cast<long long>(std::llround(options_.connectTimeoutSeconds * 1000.0)));
+  const auto timeout = millis(options_.connectTimeoutSeconds);
   auto deadline = Clock::now() + timeout;
   while (!(seenFluid && seenSolid)) {
     auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
@@ -216,10 +224,8 @@ void Coupler::awaitCheckpoints(std::uint64_t n) {
   // window, so the fluid's CheckpointDone usually comes first, but either order is fine. The
   // solid's InterfaceState follows its CheckpointDone at once: keep it for runWindow.
   bool done[2] = {false, false};  // fluid, solid
-  const auto timeout = std::chrono::milliseconds(
-      static_cast<long long>(std::llround(options_.timeoutSeconds * 1000.0)));
-  const auto slice = std::chrono::milliseconds(
-      std::max(1LL, static_cast<long long>(std::llround(options_.heartbeatSeconds * 1000.0))));
+  const auto timeout = millis(options_.timeoutSeconds);
+  const auto slice = std::max(millis(options_.heartbeatSeconds), std::chrono::milliseconds(1));
   auto deadline = Clock::now() + timeout;
   while (!(done[0] && done[1])) {
     auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
@@ -234,13 +240,7 @@ void Coupler::awaitCheckpoints(std::uint64_t n) {
     }
     if (!r) continue;
     auto& e = r->envelope;
-    if (e.protocol_version() != kProtocolVersion)
-      throw CouplingError("coupler: the " + printableId(r->from) + " sent protocol version " +
-                          std::to_string(e.protocol_version()) + ", expected " +
-                          std::to_string(kProtocolVersion));
-    if (e.body_case() == v1::Envelope::kError)
-      throw PeerError("coupler: the " + printableId(r->from) + " (" + e.error().participant() +
-                      ") failed: " + e.error().reason());
+    refuseVersionOrError(*r);
     if (r->from != "fluid" && r->from != "solid")
       throw CouplingError("coupler: a message from an unknown peer '" + printableId(r->from) + "'");
     const int k = r->from == "fluid" ? 0 : 1;
@@ -323,8 +323,7 @@ void Coupler::runWindow(std::uint64_t n) {
 void Coupler::farewell() {
   // Both Goodbyes, in either order; heartbeats are ignored, anything else is an error.
   bool done[2] = {false, false};  // fluid, solid
-  const auto timeout = std::chrono::milliseconds(
-      static_cast<long long>(std::llround(options_.timeoutSeconds * 1000.0)));
+  const auto timeout = millis(options_.timeoutSeconds);
   auto deadline = Clock::now() + timeout;
   while (!(done[0] && done[1])) {
     auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
@@ -334,14 +333,8 @@ void Coupler::farewell() {
                       (!done[0] ? "fluid (" + fluidName_ + ")" : "solid (" + solidName_ + ")") +
                       " within " + formatSeconds(options_.timeoutSeconds) + " s after the last window");
     const auto& e = r->envelope;
-    if (e.protocol_version() != kProtocolVersion)
-      throw CouplingError("coupler: the " + printableId(r->from) + " sent protocol version " +
-                          std::to_string(e.protocol_version()) + ", expected " +
-                          std::to_string(kProtocolVersion));
+    refuseVersionOrError(*r);
     if (e.body_case() == v1::Envelope::kHeartbeat) continue;
-    if (e.body_case() == v1::Envelope::kError)
-      throw PeerError("coupler: the " + printableId(r->from) + " (" + e.error().participant() +
-                      ") failed: " + e.error().reason());
     if (e.body_case() != v1::Envelope::kGoodbye || (r->from != "fluid" && r->from != "solid"))
       throw CouplingError("coupler: expected Goodbye after the last window, got " + bodyName(e) +
                           " from the " + printableId(r->from));
