@@ -66,20 +66,18 @@ void Coupler::stopAll(const std::string& reason) noexcept {
   }
 }
 
-void Coupler::receiveFrom(const std::string& from, int expected, const char* what, void* out,
-                          bool heartbeatOther) {
-  auto* envelope = static_cast<v1::Envelope*>(out);
+Received Coupler::receiveFrom(const std::string& from, int expected, const char* what,
+                              bool heartbeatOther) {
   const auto timeout = millis(options_.timeoutSeconds);
   const auto slice = std::max(millis(options_.heartbeatSeconds), std::chrono::milliseconds(1));
   auto deadline = Clock::now() + timeout;
   if (from == "solid" && pendingSolid_) {  // sent ahead while we waited for the fluid
-    v1::Envelope e = std::move(*pendingSolid_);
+    Received r = std::move(*pendingSolid_);
     pendingSolid_.reset();
-    if (static_cast<int>(e.body_case()) != expected)
+    if (static_cast<int>(r.envelope.body_case()) != expected)
       throw CouplingError("coupler: expected " + std::string(what) + " from the solid, got " +
-                          bodyName(e) + " (messages out of order)");
-    *envelope = std::move(e);
-    return;
+                          bodyName(r.envelope) + " (messages out of order)");
+    return r;
   }
   for (;;) {
     auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
@@ -109,8 +107,7 @@ void Coupler::receiveFrom(const std::string& from, int expected, const char* wha
     if (static_cast<int>(e.body_case()) != expected)
       throw CouplingError("coupler: expected " + std::string(what) + " from the " + from +
                           ", got " + bodyName(e) + " (messages out of order)");
-    *envelope = std::move(e);
-    return;
+    return std::move(*r);
   }
 }
 
@@ -125,16 +122,6 @@ void Coupler::sendHeartbeat(const std::string& peer) {
   } catch (const PeerError&) {
     throw PeerError("coupler: lost the connection to the " + peer + " (" +
                     (peer == "fluid" ? fluidName_ : solidName_) + "): it exited or was killed");
-  }
-}
-
-void Coupler::sendTo(const std::string& peer, v1::Envelope& e) {
-  try {
-    channel_->send(e, peer);
-  } catch (const PeerError& err) {
-    throw PeerError("coupler: lost the connection to the " + peer + " (" +
-                    (peer == "fluid" ? fluidName_ : solidName_) +
-                    "): it exited or was killed (" + err.what() + ")");
   }
 }
 
@@ -258,7 +245,7 @@ void Coupler::awaitCheckpoints(std::uint64_t n) {
       continue;
     }
     if (k == 1 && done[1] && e.body_case() == v1::Envelope::kState && !pendingSolid_) {
-      pendingSolid_ = std::make_unique<v1::Envelope>(std::move(e));
+      pendingSolid_ = std::make_unique<Received>(std::move(*r));
       continue;
     }
     throw CouplingError("coupler: expected CheckpointDone of window " + std::to_string(n) +
@@ -273,50 +260,77 @@ void Coupler::awaitCheckpoints(std::uint64_t n) {
   spdlog::info("checkpoint of window {} (t = {} s) written", n, c.time);
 }
 
+void Coupler::relayTo(const std::string& peer, Received& r, bool last) {
+  auto& e = r.envelope;
+  const bool senderSetLast = e.has_state() ? e.state().final_window() : e.forces().final_window();
+  try {
+    if (senderSetLast && !last) {  // only an encoding afresh can clear it (rare: not our sides)
+      if (e.has_state()) e.mutable_state()->set_final_window(false);
+      else e.mutable_forces()->set_final_window(false);
+      channel_->send(e, peer);
+      return;
+    }
+    v1::Envelope changes;
+    if (last && e.has_state()) changes.mutable_state()->set_final_window(true);
+    if (last && e.has_forces()) changes.mutable_forces()->set_final_window(true);
+    channel_->forward(r, changes, peer);
+  } catch (const PeerError& err) {
+    throw PeerError("coupler: lost the connection to the " + peer + " (" +
+                    (peer == "fluid" ? fluidName_ : solidName_) +
+                    "): it exited or was killed (" + err.what() + ")");
+  }
+}
+
 void Coupler::runWindow(std::uint64_t n) {
   if (checkpointDue(n)) awaitCheckpoints(n);
-  v1::Envelope in;
+  const bool last = n + 1 == windows_;
+  // The messages are checked where they were decoded and passed on as they came (perf, 10 k
+  // particles: copying them out and encoding them again was most of the hub's time); only an
+  // exchange record copies them out.
   // 1. solid -> coupler: the interface state at t_n.
-  receiveFrom("solid", v1::Envelope::kState, "InterfaceState", &in);
+  Received in = receiveFrom("solid", v1::Envelope::kState, "InterfaceState");
   auto relayStart = Clock::now();
-  fromMessage(in.state(), state_);
+  const auto& state = in.envelope.state();
   WindowRecord w;
   w.window = n;
   w.time = options_.startTime + static_cast<double>(n) * options_.windowSize;
-  w.solidCompute = in.state().compute_s();
-  w.solidWait = in.state().wait_s();
-  if (state_.window != n)
+  w.solidCompute = state.compute_s();
+  w.solidWait = state.wait_s();
+  if (state.window() != n)
     throw CouplingError("coupler: InterfaceState from the solid is for window " +
-                        std::to_string(state_.window) + ", expected " + std::to_string(n));
-  validate(state_, "solid (" + solidName_ + ")");
+                        std::to_string(state.window()) + ", expected " + std::to_string(n));
+  validate(view(state), "solid (" + solidName_ + ")");
   // 2. coupler -> fluid.
-  in.mutable_state()->set_final_window(n + 1 == windows_);
-  sendTo("fluid", in);
+  relayTo("fluid", in, last);
+  if (record_) fromMessage(state, state_);
+  stateIds_.assign(state.ids().begin(), state.ids().end());
   double relay = std::chrono::duration<double>(Clock::now() - relayStart).count();
   // 3. fluid -> coupler: window-averaged forces; the ids must be the state's.
-  receiveFrom("fluid", v1::Envelope::kForces, "InterfaceForces", &in);
+  Received out = receiveFrom("fluid", v1::Envelope::kForces, "InterfaceForces");
   relayStart = Clock::now();
-  fromMessage(in.forces(), forces_);
-  w.fluidCompute = in.forces().compute_s();
-  w.fluidWait = in.forces().wait_s();
-  if (forces_.window != n)
+  const auto& forces = out.envelope.forces();
+  w.fluidCompute = forces.compute_s();
+  w.fluidWait = forces.wait_s();
+  if (forces.window() != n)
     throw CouplingError("coupler: InterfaceForces from the fluid is for window " +
-                        std::to_string(forces_.window) + ", expected " + std::to_string(n));
-  validate(forces_, state_.ids, "fluid (" + fluidName_ + ")");
+                        std::to_string(forces.window()) + ", expected " + std::to_string(n));
+  validate(view(forces), stateIds_, "fluid (" + fluidName_ + ")");
   // Newton's third law: total force on the solid + total force of the solid on the fluid = 0.
-  for (std::size_t k = 0; k < forces_.size(); ++k) {
-    w.forceX += forces_.fx[k];
-    w.forceY += forces_.fy[k];
+  for (int k = 0; k < forces.fx_size(); ++k) {
+    w.forceX += forces.fx(k);
+    w.forceY += forces.fy(k);
   }
-  w.residual = std::hypot(w.forceX + forces_.reactionX, w.forceY + forces_.reactionY);
-  w.interfaceParticles = state_.size();
+  w.residual = std::hypot(w.forceX + forces.reaction_x(), w.forceY + forces.reaction_y());
+  w.interfaceParticles = stateIds_.size();
   largestResidual_ = std::max(largestResidual_, w.residual);
   // 4. coupler -> solid.
-  in.mutable_forces()->set_final_window(n + 1 == windows_);
-  sendTo("solid", in);
+  relayTo("solid", out, last);
   relay += std::chrono::duration<double>(Clock::now() - relayStart).count();
   w.relaySeconds = relay;
-  if (record_) record_->append(w, state_, forces_);
+  if (record_) {
+    fromMessage(forces, forces_);
+    record_->append(w, state_, forces_);
+  }
   if (onWindow_) onWindow_(w);
 }
 

@@ -14,6 +14,7 @@ class Envelope;
 }
 
 class Channel;
+struct Received;
 class ExchangeRecord;
 
 struct CouplerOptions {
@@ -66,12 +67,14 @@ class Coupler {
   void farewell();
   /// Receives the next message that `from` must send (body `expected`), failing on a timeout,
   /// an Error, a message from the other side that is not a heartbeat, or a wrong body.
-  void receiveFrom(const std::string& from, int expected, const char* what, void* envelope,
-                   bool heartbeatOther = true);
+  Received receiveFrom(const std::string& from, int expected, const char* what,
+                       bool heartbeatOther = true);
   void stopAll(const std::string& reason) noexcept;
   void sendHeartbeat(const std::string& peer);
-  /// Sends to a participant; a lost connection becomes a PeerError naming it.
-  void sendTo(const std::string& peer, v1::Envelope& e);
+  /// Passes a received state or forces message on to `peer` with final_window set as `last`:
+  /// its bytes forwarded (Channel::forward) unless the sender set final_window itself. A lost
+  /// connection becomes a PeerError naming the peer.
+  void relayTo(const std::string& peer, Received& r, bool last);
   /// Both CheckpointDone messages of window n (either order), then coupler.json and `latest`.
   void awaitCheckpoints(std::uint64_t n);
   bool checkpointDue(std::uint64_t n) const;
@@ -81,14 +84,15 @@ class Coupler {
   std::unique_ptr<ExchangeRecord> record_;
   std::uint64_t windows_ = 0;
   std::string fluidName_ = "fluid", solidName_ = "solid";
-  InterfaceState state_;
+  InterfaceState state_;  // copies of the window's messages, for the exchange record only
   InterfaceForces forces_;
+  std::vector<std::int64_t> stateIds_;  // the window's state ids, which the forces must match
   double largestResidual_ = 0;
   bool fluidCheckpoints_ = false, solidCheckpoints_ = false;
   std::uint64_t checkpointEvery_ = 0;  // as agreed at the handshake
   // A message the solid sent ahead while we waited for the fluid (its InterfaceState after its
   // CheckpointDone): taken by the next receiveFrom("solid").
-  std::unique_ptr<v1::Envelope> pendingSolid_;
+  std::unique_ptr<Received> pendingSolid_;
   std::function<void(const WindowRecord&)> onWindow_;
 };
 

@@ -1,5 +1,6 @@
 #include "Channel.hpp"
 
+#include <malloc.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
@@ -7,6 +8,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <mutex>
 #include <zmq.hpp>
 
 #include "Protocol.hpp"
@@ -55,6 +57,20 @@ void checkIpcPath(const std::string& endpoint) {
     default:  // missing, or stale (left by a coupler that was killed): bind replaces it
       return;
   }
+}
+
+/// Every message decoded allocates its arrays afresh (a oneof body is deleted, not reused, when
+/// the Envelope is cleared) and frees them after use. glibc returns freed memory at the top of
+/// the heap to the system past 128 KiB, so each window's arrays were page-faulted in anew:
+/// perf, 10 k-particle state: 2.48 ms to decode, 75 % of it page faults; with freed memory
+/// kept, 74 us (100 k: 30.3 ms -> 0.88 ms). Kept up to 32 MiB (glibc's largest mmap
+/// threshold), once per process.
+void keepFreedMemory() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 64 << 20);
+  });
 }
 
 }  // namespace
@@ -116,6 +132,7 @@ std::string bodyName(const v1::Envelope& e) {
 
 Channel::Channel(Kind kind, const std::string& endpoint, const std::string& identity)
     : context_(std::make_unique<zmq::context_t>(1)), kind_(kind), endpoint_(endpoint) {
+  keepFreedMemory();
   socket_ = std::make_unique<zmq::socket_t>(
       *context_, kind == Kind::Router ? zmq::socket_type::router : zmq::socket_type::dealer);
   // Let a final Stop/Goodbye/Error leave on close, but not for long: the peer may be dead, and
@@ -157,13 +174,29 @@ bool Channel::send(v1::Envelope& e, const std::string& to, bool dontWait) {
   e.set_protocol_version(kProtocolVersion);
   // Per receiver: each peer sees 1, 2, 3, ...; counted only once the message has gone, so a
   // skipped (queue-full) heartbeat leaves no gap.
-  std::uint64_t& sequence = sentSequence_[to];
-  e.set_sequence(sequence + 1);
+  e.set_sequence(sentSequence_[to] + 1);
   // Serialize straight into the frame: an intermediate std::string costs a zero-fill (resize)
   // and zmq_send's copy of every byte, which for a 100 k-particle state is 5 MB each.
   const std::size_t size = e.ByteSizeLong();
   zmq::message_t frame(size);
   e.SerializeWithCachedSizesToArray(static_cast<std::uint8_t*>(frame.data()));
+  return sendFrame(frame, e, to, dontWait);
+}
+
+void Channel::forward(const Received& r, v1::Envelope& changes, const std::string& to) {
+  changes.set_protocol_version(kProtocolVersion);
+  changes.set_sequence(sentSequence_[to] + 1);
+  const std::size_t head = r.frame->size(), tail = changes.ByteSizeLong();
+  zmq::message_t frame(head + tail);
+  auto* out = static_cast<std::uint8_t*>(frame.data());
+  std::memcpy(out, r.frame->data(), head);
+  changes.SerializeWithCachedSizesToArray(out + head);
+  sendFrame(frame, r.envelope, to, false);
+}
+
+bool Channel::sendFrame(zmq::message_t& frame, const v1::Envelope& e, const std::string& to,
+                        bool dontWait) {
+  const std::size_t size = frame.size();
   try {
     const auto flags = dontWait ? zmq::send_flags::dontwait : zmq::send_flags::none;
     // With dontWait, a full queue (the peer is alive but not reading yet) sends nothing and
@@ -176,7 +209,7 @@ bool Channel::send(v1::Envelope& e, const std::string& to, bool dontWait) {
     throw PeerError("cannot send " + bodyName(e) + (to.empty() ? "" : " to the " + to) + ": " +
                     err.what() + (kind_ == Kind::Router ? " (is it still connected?)" : ""));
   }
-  ++sequence;
+  ++sentSequence_[to];
   bytesSent_ += size;
   lastSend_ = std::chrono::steady_clock::now();
   return true;
@@ -190,13 +223,14 @@ std::optional<Received> Channel::receive(std::chrono::milliseconds timeout) {
   zmq::pollitem_t item{socket_->handle(), 0, ZMQ_POLLIN, 0};
   if (zmq::poll(&item, 1, timeout) == 0) return std::nullopt;
   Received r;
-  zmq::message_t frame;
   if (kind_ == Kind::Router) {
-    (void)socket_->recv(frame, zmq::recv_flags::none);
-    r.from = frame.to_string();
-    // Drain every remaining frame: exactly one payload frame is allowed.
+    zmq::message_t id;
+    (void)socket_->recv(id, zmq::recv_flags::none);
+    r.from = id.to_string();
   }
-  (void)socket_->recv(frame, zmq::recv_flags::none);
+  auto frame = std::make_shared<zmq::message_t>();
+  (void)socket_->recv(*frame, zmq::recv_flags::none);
+  // Drain every remaining frame: exactly one payload frame is allowed.
   bool extra = false;
   while (socket_->get(zmq::sockopt::rcvmore)) {
     zmq::message_t more;
@@ -205,7 +239,8 @@ std::optional<Received> Channel::receive(std::chrono::milliseconds timeout) {
   }
   std::string who = kind_ == Kind::Dealer ? "the coupler" : "the " + printableId(r.from);
   if (extra) throw CouplingError("malformed message from " + who + ": more than one frame");
-  decodeEnvelope(frame.data(), frame.size(), who, r.envelope);
+  decodeEnvelope(frame->data(), frame->size(), who, r.envelope);
+  r.frame = std::move(frame);
   if (r.envelope.protocol_version() == kProtocolVersion) {
     // Each sender counts its messages from 1 (the coupler's one counter spans both
     // participants, so a participant sees gaps), and ZeroMQ delivers in order: the counter

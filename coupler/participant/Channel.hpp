@@ -14,6 +14,7 @@
 namespace zmq {
 class context_t;
 class socket_t;
+class message_t;
 }  // namespace zmq
 
 namespace sphdem::coupling {
@@ -27,6 +28,7 @@ inline constexpr std::size_t kTransportLimitBytes = std::size_t{256} << 20;
 struct Received {
   std::string from;  // routing id of the sender (ROUTER side), empty on the DEALER side
   v1::Envelope envelope;
+  std::shared_ptr<const zmq::message_t> frame;  // the bytes it came as (for Channel::forward)
 };
 
 class Channel {
@@ -44,6 +46,13 @@ class Channel {
   /// With `dontWait`, a full queue (a live peer that has not read for a while) sends nothing
   /// and returns false instead of waiting; otherwise it returns true.
   bool send(v1::Envelope& e, const std::string& to = {}, bool dontWait = false);
+  /// Sends the message `r` came as on to `to`, changed only by the fields set in `changes`
+  /// (which gets this channel's version and sequence; `r` must come from this channel's
+  /// receive()). Protobuf reads a message followed by another as the two merged, the later
+  /// scalars replacing the earlier and sub-messages merging, so the relay copies the bytes once
+  /// instead of encoding every array again. `changes` cannot clear a field (proto3 does not
+  /// write false or 0): for that, send() the decoded envelope.
+  void forward(const Received& r, v1::Envelope& changes, const std::string& to);
   /// Waits at most `timeout` for one message. Returns nullopt on timeout. Throws
   /// CouplingError on a frame that is not a valid Envelope (naming the sender and size), on
   /// more than one frame, and on a sequence number that is not larger than the sender's
@@ -62,6 +71,9 @@ class Channel {
   Kind kind_;
   std::string endpoint_;
   std::map<std::string, std::uint64_t> sentSequence_;  // per receiver (ROUTER) or "" (DEALER)
+  /// Sends a frame that holds `e` encoded (`e` names the body in an error) and counts it.
+  bool sendFrame(zmq::message_t& frame, const v1::Envelope& e, const std::string& to, bool dontWait);
+
   std::size_t bytesSent_ = 0;
   std::string buffer_;
   std::map<std::string, std::uint64_t> lastSequence_;  // per sender

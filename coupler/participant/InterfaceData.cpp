@@ -1,9 +1,11 @@
 #include "InterfaceData.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
-#include <functional>
+#include <cstring>
+#include <limits>
 
 #include "Protocol.hpp"
 
@@ -24,14 +26,53 @@ void checkLength(std::size_t n, std::size_t expected, const char* message, const
                         std::to_string(expected) + "; all arrays must be of equal length");
 }
 
-void checkFinite(const std::vector<double>& v, const std::vector<std::int64_t>& ids,
-                 const char* message, const char* field, const std::string& from) {
+// Tests on the bits of a double's high 32-bit word: finite iff the exponent bits are not all
+// ones; > 0 iff also the sign bit is clear and some bit is set. 32-bit integer tests vectorise
+// on plain x86-64 (SSE2); the floating-point compare did not (it may trap), and the early-exit
+// loop before it was the hub's largest single cost after the copies (perf, 10 k-particle
+// exchange).
+constexpr std::uint32_t kExponentBits = 0x7ff00000;
+constexpr std::size_t kHighWord = std::endian::native == std::endian::little ? 1 : 0;
+
+std::uint32_t word(const double& v, std::size_t k) {
+  std::uint32_t w;
+  std::memcpy(&w, reinterpret_cast<const unsigned char*>(&v) + 4 * k, 4);
+  return w;
+}
+
+/// True if every value is finite: one branch-free pass. Only a failure looks for the index.
+bool allFinite(std::span<const double> v) {
+  std::uint32_t bad = 0;
+  for (const double& a : v) bad |= (word(a, kHighWord) & kExponentBits) == kExponentBits;
+  return bad == 0;
+}
+
+/// True if every value is finite and > 0.
+bool allFinitePositive(std::span<const double> v) {
+  std::uint32_t bad = 0;
+  for (const double& a : v) {
+    const std::uint32_t high = word(a, kHighWord), low = word(a, 1 - kHighWord);
+    bad |= ((high & kExponentBits) == kExponentBits) | (high >> 31) | ((high | low) == 0);
+  }
+  return bad == 0;
+}
+
+void checkFinite(std::span<const double> v, std::span<const std::int64_t> ids, const char* message,
+                 const char* field, const std::string& from) {
+  if (allFinite(v)) return;
   for (std::size_t k = 0; k < v.size(); ++k)
     if (!std::isfinite(v[k]))
       throw CouplingError(std::string(message) + " from the " + from + ": field '" + field +
                           "' of particle id " + std::to_string(ids[k]) + " (index " +
                           std::to_string(k) + ") is " + number(v[k]) +
                           "; values must be finite");
+}
+
+/// True if the ids increase strictly (branch-free, vectorised), which proves them unique.
+bool strictlyIncreasing(std::span<const std::int64_t> ids) {
+  std::uint64_t bad = 0;
+  for (std::size_t k = 1; k < ids.size(); ++k) bad |= ids[k - 1] >= ids[k];
+  return bad == 0;
 }
 
 }  // namespace
@@ -71,7 +112,7 @@ void validate(const WindowSchedule& w, const std::string& from) {
                         "; it must be in [0, " + number(kMaxTimeoutSeconds) + "] s");
 }
 
-void validate(const InterfaceState& s, const std::string& from) {
+void validate(const InterfaceStateView& s, const std::string& from) {
   const char* msg = "InterfaceState";
   const std::size_t n = s.ids.size();
   if (!std::isfinite(s.time))
@@ -87,17 +128,17 @@ void validate(const InterfaceState& s, const std::string& from) {
   checkFinite(s.vx, s.ids, msg, "vx", from);
   checkFinite(s.vy, s.ids, msg, "vy", from);
   checkFinite(s.radius, s.ids, msg, "radius", from);
-  for (std::size_t k = 0; k < n; ++k)
-    if (!(s.radius[k] > 0))
-      throw CouplingError(std::string(msg) + " from the " + from + ": 'radius' of particle id " +
-                          std::to_string(s.ids[k]) + " is " + number(s.radius[k]) +
-                          "; radii must be > 0");
+  if (!allFinitePositive(s.radius))
+    for (std::size_t k = 0; k < n; ++k)
+      if (!(s.radius[k] > 0))
+        throw CouplingError(std::string(msg) + " from the " + from + ": 'radius' of particle id " +
+                            std::to_string(s.ids[k]) + " is " + number(s.radius[k]) +
+                            "; radii must be > 0");
   // Unique ids. Our solid sends them in increasing order: strictly increasing proves it in one
   // pass; only another order needs the sort (callgrind: the copy and sort were 17 % of a
   // 100 k-particle exchange, done three times per window).
-  if (std::adjacent_find(s.ids.begin(), s.ids.end(), std::greater_equal<>()) == s.ids.end())
-    return;
-  std::vector<std::int64_t> sorted = s.ids;
+  if (strictlyIncreasing(s.ids)) return;
+  std::vector<std::int64_t> sorted(s.ids.begin(), s.ids.end());
   std::sort(sorted.begin(), sorted.end());
   auto dup = std::adjacent_find(sorted.begin(), sorted.end());
   if (dup != sorted.end())
@@ -105,7 +146,7 @@ void validate(const InterfaceState& s, const std::string& from) {
                         std::to_string(*dup) + " appears more than once in 'ids'");
 }
 
-void validate(const InterfaceForces& f, const std::vector<std::int64_t>& expectedIds,
+void validate(const InterfaceForcesView& f, std::span<const std::int64_t> expectedIds,
               const std::string& from) {
   const char* msg = "InterfaceForces";
   if (!std::isfinite(f.time))
@@ -115,12 +156,13 @@ void validate(const InterfaceForces& f, const std::vector<std::int64_t>& expecte
     throw CouplingError(std::string(msg) + " from the " + from + ": " +
                         std::to_string(f.ids.size()) + " ids, but the InterfaceState of window " +
                         std::to_string(f.window) + " had " + std::to_string(expectedIds.size()));
-  for (std::size_t k = 0; k < f.ids.size(); ++k)
-    if (f.ids[k] != expectedIds[k])
-      throw CouplingError(std::string(msg) + " from the " + from + ": 'ids' index " +
-                          std::to_string(k) + " is " + std::to_string(f.ids[k]) +
-                          " but the state sent id " + std::to_string(expectedIds[k]) +
-                          " there; forces must use the state's ids in the state's order");
+  if (!std::equal(f.ids.begin(), f.ids.end(), expectedIds.begin()))  // a memcmp
+    for (std::size_t k = 0; k < f.ids.size(); ++k)
+      if (f.ids[k] != expectedIds[k])
+        throw CouplingError(std::string(msg) + " from the " + from + ": 'ids' index " +
+                            std::to_string(k) + " is " + std::to_string(f.ids[k]) +
+                            " but the state sent id " + std::to_string(expectedIds[k]) +
+                            " there; forces must use the state's ids in the state's order");
   checkLength(f.fx.size(), f.ids.size(), msg, "fx", from);
   checkLength(f.fy.size(), f.ids.size(), msg, "fy", from);
   checkFinite(f.fx, f.ids, msg, "fx", from);

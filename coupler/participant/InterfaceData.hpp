@@ -2,6 +2,7 @@
 // The data that crosses the interface each window, as plain arrays (the solvers never see
 // protobuf). Arrays are parallel: index k describes the particle ids[k].
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -57,11 +58,37 @@ inline constexpr double kMaxTimeoutSeconds = 1e7;
 /// heartbeat_interval_s are in [0, kMaxTimeoutSeconds].
 void validate(const WindowSchedule& w, const std::string& from);
 
+/// The arrays of an InterfaceState wherever they live (these structs, or a decoded message:
+/// Messages.hpp), so that a relay can check a message without copying it.
+struct InterfaceStateView {
+  double time = 0.0;
+  std::span<const std::int64_t> ids;
+  std::span<const double> x, y, vx, vy, radius;
+};
+struct InterfaceForcesView {
+  std::uint64_t window = 0;
+  double time = 0.0;
+  std::span<const std::int64_t> ids;
+  std::span<const double> fx, fy;
+  double reactionX = 0.0, reactionY = 0.0;
+};
+inline InterfaceStateView view(const InterfaceState& s) {
+  return {s.time, s.ids, s.x, s.y, s.vx, s.vy, s.radius};
+}
+inline InterfaceForcesView view(const InterfaceForces& f) {
+  return {f.window, f.time, f.ids, f.fx, f.fy, f.reactionX, f.reactionY};
+}
+
 /// Throws CouplingError naming `from`, the field and the offending index if the arrays differ
-/// in length, an id repeats or a value (or the time) is not finite.
-void validate(const InterfaceState& s, const std::string& from);
-/// As above, and the ids must equal `expectedIds` element by element.
-void validate(const InterfaceForces& f, const std::vector<std::int64_t>& expectedIds,
+/// in length, an id repeats, a radius is not > 0 or a value (or the time) is not finite.
+void validate(const InterfaceStateView& s, const std::string& from);
+inline void validate(const InterfaceState& s, const std::string& from) { validate(view(s), from); }
+/// As above for forces, and the ids must equal `expectedIds` element by element.
+void validate(const InterfaceForcesView& f, std::span<const std::int64_t> expectedIds,
               const std::string& from);
+inline void validate(const InterfaceForces& f, std::span<const std::int64_t> expectedIds,
+                     const std::string& from) {
+  validate(view(f), expectedIds, from);
+}
 
 }  // namespace sphdem::coupling

@@ -8,6 +8,10 @@ void copyIn(const std::vector<T>& v, Repeated* r) {
   r->Clear();
   r->Add(v.begin(), v.end());
 }
+template <class T>
+std::span<const T> span(const google::protobuf::RepeatedField<T>& r) {
+  return {r.data(), static_cast<std::size_t>(r.size())};
+}
 template <class T, class Repeated>
 void copyOut(const Repeated& r, std::vector<T>& v) {
   v.assign(r.begin(), r.end());
@@ -59,6 +63,16 @@ void fromMessage(const v1::InterfaceForces& m, InterfaceForces& f) {
   f.reactionX = m.reaction_x();
   f.reactionY = m.reaction_y();
   f.finalWindow = m.final_window();
+}
+
+InterfaceStateView view(const v1::InterfaceState& m) {
+  return {m.time(), span(m.ids()), span(m.x()), span(m.y()), span(m.vx()), span(m.vy()),
+          span(m.radius())};
+}
+
+InterfaceForcesView view(const v1::InterfaceForces& m) {
+  return {m.window(), m.time(), span(m.ids()), span(m.fx()), span(m.fy()), m.reaction_x(),
+          m.reaction_y()};
 }
 
 }  // namespace sphdem::coupling

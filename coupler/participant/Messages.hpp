@@ -10,4 +10,8 @@ void fromMessage(const v1::InterfaceState& m, InterfaceState& s);
 void toMessage(const InterfaceForces& f, v1::InterfaceForces& m);
 void fromMessage(const v1::InterfaceForces& m, InterfaceForces& f);
 
+/// The arrays of a decoded message in place, to validate it without copying it out.
+InterfaceStateView view(const v1::InterfaceState& m);
+InterfaceForcesView view(const v1::InterfaceForces& m);
+
 }  // namespace sphdem::coupling

@@ -152,12 +152,12 @@ void Participant::writeState(const InterfaceState& state) {
     throw CouplingError("Participant '" + options_.name + "': writeState() is the solid's call");
   expectPhase(Phase::WindowStart, "writeState()");
   expectNoCheckpointDue("writeState()");
-  validate(state, std::string("local solid (") + options_.name + ")");
   v1::Envelope e;
   auto* m = e.mutable_state();
   toMessage(state, *m);  // straight into the message (a copy of the state cost a 5 MB memcpy at 100 k)
   m->set_window(window_);
   m->set_time(time());
+  validate(view(*m), std::string("local solid (") + options_.name + ")");  // what is sent
   sinceLast_.computeSeconds += secondsSince(lastMark_);
   lastMark_ = Clock::now();
   m->set_compute_s(sinceLast_.computeSeconds);
@@ -206,13 +206,12 @@ void Participant::writeForces(const InterfaceForces& forces) {
   if (options_.role != Role::Fluid)
     throw CouplingError("Participant '" + options_.name + "': writeForces() is the fluid's call");
   expectPhase(Phase::WindowComplete, "writeForces()");
-  InterfaceForces f = forces;
-  f.window = window_;
-  f.time = startTime_ + static_cast<double>(window_) * windowSize_;
-  validate(f, stateIds_, std::string("local fluid (") + options_.name + ")");
   v1::Envelope e;
   auto* m = e.mutable_forces();
-  toMessage(f, *m);
+  toMessage(forces, *m);  // straight into the message, window and time then set (no copy of `forces`)
+  m->set_window(window_);
+  m->set_time(startTime_ + static_cast<double>(window_) * windowSize_);
+  validate(view(*m), stateIds_, std::string("local fluid (") + options_.name + ")");
   sinceLast_.computeSeconds += secondsSince(lastMark_);
   lastMark_ = Clock::now();
   m->set_compute_s(sinceLast_.computeSeconds);

@@ -3,6 +3,7 @@
 #include <hdf5.h>
 
 #include <cmath>
+#include <filesystem>
 #include <thread>
 #include <zmq.hpp>
 
@@ -14,8 +15,10 @@ namespace sphdem::coupling::testing {
 namespace {
 
 /// A solid of three particles moving at constant velocity; it checks that it gets back the
-/// forces the fluid computed for the state it sent.
-void runSolid(const ParticipantOptions& o, std::vector<double>* receivedFx) {
+/// forces the fluid computed for the state it sent. `claimFinal`: it marks every state as the
+/// final window (a flag only the coupler may set), `finals` gets the forces' flags.
+void runSolid(const ParticipantOptions& o, std::vector<double>* receivedFx,
+              bool claimFinal = false, std::vector<bool>* finals = nullptr) {
   Participant p(o);
   p.initialize();
   double x0 = 0.1;
@@ -29,9 +32,11 @@ void runSolid(const ParticipantOptions& o, std::vector<double>* receivedFx) {
       s.vx = {1.0, 1.0, 1.0};
       s.vy = {0.0, 0.0, 0.0};
       s.radius = {0.005, 0.005, 0.005};
+      s.finalWindow = claimFinal;
       p.writeState(s);
       InterfaceForces f = p.readForces();
       receivedFx->insert(receivedFx->end(), f.fx.begin(), f.fx.end());
+      if (finals) finals->push_back(f.finalWindow);
     }
     // Subcycle: four steps per window.
     p.advance(std::min(p.maxTimeStepSize(), p.windowSize() / 4));
@@ -41,12 +46,16 @@ void runSolid(const ParticipantOptions& o, std::vector<double>* receivedFx) {
 
 /// A fluid whose force on particle k is a spring towards x = 0 (f = -1000 x), with the
 /// reaction it felt reported as the exact opposite sum.
-void runFluid(const ParticipantOptions& o, std::vector<double>* sentFx) {
+void runFluid(const ParticipantOptions& o, std::vector<double>* sentFx,
+              std::vector<bool>* finals = nullptr) {
   Participant p(o);
   p.initialize();
   InterfaceState s;
   while (p.isCouplingOngoing()) {
-    if (p.isWindowStart()) s = p.readState();
+    if (p.isWindowStart()) {
+      s = p.readState();
+      if (finals) finals->push_back(s.finalWindow);
+    }
     p.advance(std::min(p.maxTimeStepSize(), p.windowSize() / 3));
     if (p.isWindowComplete()) {
       InterfaceForces f;
@@ -104,6 +113,33 @@ TEST_F(CouplerFixture, RelaysEveryWindowAndRecordsIt) {
   auto ids = output::readDataset(rec, "/messages/w000002/state/ids");
   EXPECT_EQ(ids, (std::vector<double>{7, 3, 11}));
   EXPECT_GE(output::readDataset(rec, "/windows/fluid_compute_s")[0], 0.0);
+}
+
+// The coupler forwards each message's bytes with its own sequence number and final_window
+// appended (Channel::forward): the flag must reach both sides on the last window only, also
+// when a solid wrongly sets it on every window (the coupler then encodes the state afresh).
+TEST_F(CouplerFixture, FinalWindowFlagIsTheCouplersOnLastWindowOnly) {
+  for (bool claimFinal : {false, true}) {
+    auto o = couplerOptions(4);
+    Coupler coupler(o);
+    auto hub = std::async(std::launch::async, [&] { coupler.run(); });
+    std::vector<double> received, sent;
+    std::vector<bool> solidFinals, fluidFinals;
+    auto solid = std::async(std::launch::async, [&] {
+      runSolid(participantOptions(Role::Solid), &received, claimFinal, &solidFinals);
+    });
+    auto fluid = std::async(std::launch::async, [&] {
+      runFluid(participantOptions(Role::Fluid), &sent, &fluidFinals);
+    });
+    ASSERT_EQ(errorOf(solid), "");
+    ASSERT_EQ(errorOf(fluid), "");
+    ASSERT_EQ(errorOf(hub), "");
+    const std::vector<bool> expected{false, false, false, true};
+    EXPECT_EQ(fluidFinals, expected) << "claimFinal " << claimFinal;
+    EXPECT_EQ(solidFinals, expected) << "claimFinal " << claimFinal;
+    EXPECT_EQ(received, sent);
+    std::filesystem::remove(o.recordPath);
+  }
 }
 
 TEST_F(CouplerFixture, RefusesWrongProtocolVersion) {

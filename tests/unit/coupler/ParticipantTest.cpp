@@ -84,3 +84,40 @@ TEST(InterfaceValidation, RefusesBadArrays) {
               std::string::npos);
   }
 }
+
+// The finite and > 0 tests read the bits of each value (InterfaceData.cpp); every kind of
+// double that should fail must fail, with its field and index named, and the edge cases that
+// should pass must pass.
+TEST(InterfaceValidation, BitTestsAgreeWithTheFloatingPointDefinitions) {
+  InterfaceState s;
+  s.ids = {1, 2, 3};
+  s.x = {0, -0.0, 1e308};
+  s.y = {-1e308, 4.9e-324, -4.9e-324};  // the largest and the subnormal ones are finite
+  s.vx = {0, 0, 0};
+  s.vy = {0, 0, 0};
+  s.radius = {4.9e-324, 1, 1e308};  // a positive subnormal is > 0
+  EXPECT_NO_THROW(validate(s, "solid"));
+  auto messageOf = [&] {
+    try {
+      validate(s, "solid");
+    } catch (const CouplingError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  for (double bad : {HUGE_VAL, -HUGE_VAL, std::nan(""), -std::nan("")}) {
+    s.vy = {0, 0, bad};
+    EXPECT_NE(messageOf().find("field 'vy' of particle id 3 (index 2)"), std::string::npos)
+        << bad;
+  }
+  s.vy = {0, 0, 0};
+  for (double bad : {0.0, -0.0, -4.9e-324, -1.0, -HUGE_VAL}) {
+    s.radius = {1, bad, 1};
+    EXPECT_NE(messageOf().find("particle id 2"), std::string::npos) << bad;
+  }
+  s.radius = {1, 1, 1};
+  s.ids = {1, 3, 2};  // not increasing but unique: accepted after the sort
+  EXPECT_EQ(messageOf(), "");
+  s.ids = {3, 1, 3};
+  EXPECT_NE(messageOf().find("particle id 3 appears more than once"), std::string::npos);
+}

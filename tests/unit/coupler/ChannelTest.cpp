@@ -1,0 +1,87 @@
+// Channel::forward: the relay passes a message's bytes on with a few fields changed; the
+// receiver must read the original arrays, the relay's own sequence number and the changed
+// fields, exactly as if the relay had encoded the message itself.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "Channel.hpp"
+#include "InterfaceData.hpp"
+#include "Messages.hpp"
+
+using namespace sphdem::coupling;
+
+namespace {
+
+std::optional<Received> receiveWithin(Channel& c, int ms = 3000) {
+  return c.receive(std::chrono::milliseconds(ms));
+}
+
+}  // namespace
+
+TEST(Channel, ForwardKeepsTheBytesAndAppliesTheChanges) {
+  const auto dir = std::filesystem::temp_directory_path() / ("sphdem_channel_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string endpoint = "ipc://" + (dir / "c.sock").string();
+  Channel hub(Channel::Kind::Router, endpoint);
+  Channel solid(Channel::Kind::Dealer, endpoint, "solid");
+  Channel fluid(Channel::Kind::Dealer, endpoint, "fluid");
+
+  // The fluid says hello first so that the router knows its routing id.
+  v1::Envelope hello;
+  hello.mutable_heartbeat()->set_time(0);
+  fluid.send(hello);
+  ASSERT_TRUE(receiveWithin(hub));
+  // The hub has sent the fluid two messages before: the forwarded one must carry 3.
+  for (int k = 0; k < 2; ++k) {
+    v1::Envelope hb;
+    hb.mutable_heartbeat()->set_time(0);
+    hub.send(hb, "fluid");
+    ASSERT_TRUE(receiveWithin(fluid));
+  }
+
+  InterfaceState s;
+  s.window = 7;
+  s.time = 0.25;
+  s.ids = {2, 5, 9};
+  s.x = {0.1, 0.2, 0.3};
+  s.y = {1e-300, -0.0, 4.5};
+  s.vx = {1, 2, 3};
+  s.vy = {-1, -2, -3};
+  s.radius = {1e-3, 2e-3, 3e-3};
+  v1::Envelope e;
+  toMessage(s, *e.mutable_state());
+  e.mutable_state()->set_compute_s(1.5);
+  for (int k = 0; k < 4; ++k) {  // the solid's sequence runs ahead of the hub's to the fluid
+    v1::Envelope copy = e;
+    solid.send(copy);
+  }
+  std::optional<Received> in;
+  for (int k = 0; k < 4; ++k) in = receiveWithin(hub);
+  ASSERT_TRUE(in);
+  ASSERT_TRUE(in->frame);
+  EXPECT_EQ(in->envelope.sequence(), 4u);
+
+  v1::Envelope changes;
+  changes.mutable_state()->set_final_window(true);
+  hub.forward(*in, changes, "fluid");
+  auto out = receiveWithin(fluid);
+  ASSERT_TRUE(out);
+  EXPECT_EQ(out->envelope.sequence(), 3u);  // the hub's count to the fluid, not the solid's 4
+  ASSERT_TRUE(out->envelope.has_state());
+  InterfaceState got;
+  fromMessage(out->envelope.state(), got);
+  EXPECT_TRUE(got.finalWindow);
+  EXPECT_EQ(got.window, 7u);
+  EXPECT_EQ(got.time, 0.25);
+  EXPECT_EQ(got.ids, s.ids);
+  EXPECT_EQ(got.x, s.x);
+  EXPECT_EQ(got.y, s.y);
+  EXPECT_TRUE(std::signbit(got.y[1]));
+  EXPECT_EQ(got.radius, s.radius);
+  EXPECT_EQ(out->envelope.state().compute_s(), 1.5);  // the sender's timing passes through
+  std::filesystem::remove_all(dir);
+}
