@@ -111,7 +111,7 @@ void FluidSolver::initialise() {
   steps_ = 0;
   findNeighbours();
   if (params_.density == "shepard") summationDensity();
-  equationOfState();
+  equationOfStateAndPack();
   boundaryPressure();
   forcePass();
 }
@@ -129,19 +129,20 @@ double FluidSolver::autoMassFactor() const {
 void FluidSolver::step(double dt) {
   if (dirty_) {  // structure particles were moved from outside: forces at the new positions
     findNeighbours();
+    packNeighbours();  // P/ρ² of the last equation of state
     boundaryPressure();
     forcePass();
     dirty_ = false;
   }
-  kick(0.5 * dt);      // v^{n+1/2} = v^n + dt/2 a^n (leapfrog)
-  densityRatePass();   // Dρ/Dt (Eq. 41) and the XSPH correction (Eq. 53) at x^n, v^{n+1/2}
-  drift(dt);           // x += dt (v + δv_XSPH); ρ += dt Dρ/Dt (continuity density)
-  findNeighbours();    // cell list at x^{n+1}; re-sorted in cell order every sort_interval steps
+  kickAndPack(0.5 * dt);     // v^{n+1/2} = v^n + dt/2 a^n (leapfrog)
+  densityRateAndDrift(dt);   // Dρ/Dt (Eq. 41), XSPH (Eq. 53) at x^n, v^{n+1/2}; then
+                             // x += dt (v + δv_XSPH), ρ += dt Dρ/Dt (continuity density)
+  findNeighbours();          // cell list at x^{n+1}; re-sorted in cell order every sort_interval
   if (params_.density == "shepard") summationDensity();  // Eq. (43)
-  equationOfState();   // P = B((ρ/ρ0)^γ − 1), Eq. (44)
-  boundaryPressure();  // walls: P extrapolated from the fluid (Adami 2012) or fixed P = 0
-  forcePass();         // a: pressure (48), viscosity (50), anti-clump (51–52), gravity
-  kick(0.5 * dt);      // v^{n+1} = v^{n+1/2} + dt/2 a^{n+1}
+  equationOfStateAndPack();  // P = B((ρ/ρ0)^γ − 1), Eq. (44)
+  boundaryPressure();        // walls: P extrapolated from the fluid (Adami 2012) or fixed P = 0
+  forcePass(true, 0.5 * dt); // a: pressure (48), viscosity (50), anti-clump (51–52), gravity;
+                             // then v^{n+1} = v^{n+1/2} + dt/2 a^{n+1}
   for (std::size_t k = 0; k < structureIndex_.size(); ++k) {  // window sums of the reactions
     structSumX_[k] += structFx_[structureIndex_[k]] * dt;
     structSumY_[k] += structFy_[structureIndex_[k]] * dt;
@@ -171,35 +172,23 @@ double FluidSolver::stableTimeStep() const {
 
 // ---- phases -------------------------------------------------------------------------------
 
-void FluidSolver::kick(double halfDt) {
+// The opening half kick fused with the pack for the density-rate pass: both stream over every
+// particle, and the pack reads the kicked velocity (one pass over memory instead of two).
+void FluidSolver::kickAndPack(double halfDt) {
   const std::size_t n = ps_.size();
-  double* vx = ps_.vx.data();
-  double* vy = ps_.vy.data();
-  const double* ax = ps_.ax.data();
-  const double* ay = ps_.ay.data();
-  const std::int32_t* kind = ps_.kind.data();
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (kind[i] != kFluid) continue;
-    vx[i] += halfDt * ax[i];
-    vy[i] += halfDt * ay[i];
-  }
-}
-
-void FluidSolver::drift(double dt) {
-  const std::size_t n = ps_.size();
-  const bool continuity = params_.density == "continuity";
+  pack_.resize(n);
+  pOverRho2_.resize(n, 0.0);
   ParticleSet& s = ps_;
+  const double* pr2 = pOverRho2_.data();
+  NeighbourData* pk = pack_.data();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    if (s.kind[i] == kFluid) {
-      s.x[i] += dt * (s.vx[i] + s.xsx[i]);
-      s.y[i] += dt * (s.vy[i] + s.xsy[i]);
-      if (continuity) s.rho[i] += dt * s.drho[i];
-    } else if (s.kind[i] == kStructure) {  // moving boundary: drifts with its given velocity
-      s.x[i] += dt * s.vx[i];
-      s.y[i] += dt * s.vy[i];
+    const bool fluid = s.kind[i] == kFluid;
+    if (fluid) {
+      s.vx[i] += halfDt * s.ax[i];
+      s.vy[i] += halfDt * s.ay[i];
     }
+    pk[i] = {s.x[i], s.y[i], s.vx[i], s.vy[i], s.rho[i], s.m[i], pr2[i], fluid ? 1.0 : 0.0};
   }
 }
 
@@ -236,20 +225,27 @@ void FluidSolver::packNeighbours() {
              s.kind[i] == kFluid ? 1.0 : 0.0};
 }
 
-void FluidSolver::equationOfState() {
+// The equation of state fused with the pack for the force pass (one pass instead of two);
+// boundaryPressure() then updates the walls' entries.
+void FluidSolver::equationOfStateAndPack() {
   const std::size_t n = ps_.size();
+  pack_.resize(n);
   pOverRho2_.resize(n);
   ParticleSet& s = ps_;
   const Eos_Tait eos = eos_;
+  double* pr2 = pOverRho2_.data();
+  NeighbourData* pk = pack_.data();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    if (s.kind[i] == kFluid) s.p[i] = eos.pressure(s.rho[i]);  // boundaries keep P = 0
-    pOverRho2_[i] = s.p[i] / (s.rho[i] * s.rho[i]);
+    const bool fluid = s.kind[i] == kFluid;
+    if (fluid) s.p[i] = eos.pressure(s.rho[i]);  // boundaries keep P = 0
+    pr2[i] = s.p[i] / (s.rho[i] * s.rho[i]);
+    pk[i] = {s.x[i], s.y[i], s.vx[i], s.vy[i], s.rho[i], s.m[i], pr2[i], fluid ? 1.0 : 0.0};
   }
 }
 
-void FluidSolver::densityRatePass() {
-  std::visit([this](const auto& k) { densityRatePassWith(k); }, kernel_);
+void FluidSolver::densityRateAndDrift(double dt) {
+  std::visit([this, dt](const auto& k) { densityRatePassWith(k, dt); }, kernel_);
 }
 void FluidSolver::summationDensity() {
   std::visit([this](const auto& k) { summationDensityWith(k); }, kernel_);
@@ -258,8 +254,8 @@ void FluidSolver::boundaryPressure() {
   if (params_.boundaryPressure == "extrapolated")
     std::visit([this](const auto& k) { boundaryPressureWith(k); }, kernel_);
 }
-void FluidSolver::forcePass() {
-  std::visit([this](const auto& k) { forcePassWith(k); }, kernel_);
+void FluidSolver::forcePass(bool kick, double halfDt) {
+  std::visit([this, kick, halfDt](const auto& k) { forcePassWith(k, kick, halfDt); }, kernel_);
 }
 
 // Eq. (41): Dρ_i/Dt = Σ_j m_j v_ij · ∇_i W_ij over every neighbour (walls have v = 0), and
@@ -267,35 +263,44 @@ void FluidSolver::forcePass() {
 // Each list is taken in blocks: gather the neighbours' data into contiguous buffers, evaluate
 // the pair terms in a loop the compiler vectorises, then add them up in list order (the same
 // additions, in the same order, as one term at a time).
+// The drift rides along: once particle i has its sums it moves (its own arrays only; the
+// neighbours read the pack, which keeps x^n), so x, y and ρ are not streamed a second time.
+// The particle's own data comes from the pack too (the line it is gathered from anyway).
 template <class K>
-void FluidSolver::densityRatePassWith(const K& kernel) {
+void FluidSolver::densityRatePassWith(const K& kernel, double dt) {
   if (xsph_.epsilon > 0)
-    densityRateLoop<true>(kernel);
+    densityRateLoop<true>(kernel, dt);
   else
-    densityRateLoop<false>(kernel);
+    densityRateLoop<false>(kernel, dt);
 }
 
 template <bool UseXsph, class K>
-void FluidSolver::densityRateLoop(const K& kernel) {
-  packNeighbours();
+void FluidSolver::densityRateLoop(const K& kernel, double dt) {
   const std::size_t n = ps_.size(), chunks = (n + kChunk - 1) / kChunk;
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t ch = 0; ch < chunks; ++ch)
-    densityRateRange<UseXsph>(kernel, ch * kChunk, std::min(n, (ch + 1) * kChunk));
+    densityRateRange<UseXsph>(kernel, dt, ch * kChunk, std::min(n, (ch + 1) * kChunk));
 }
 
 template <bool UseXsph, class K>
-SPHDEM_LOOP_CLONES void FluidSolver::densityRateRange(const K& kernel, std::size_t lo,
-                                                      std::size_t hi) {
-  const double *x = ps_.x.data(), *y = ps_.y.data(), *vx = ps_.vx.data(), *vy = ps_.vy.data();
-  const double* rho = ps_.rho.data();
+SPHDEM_LOOP_CLONES void FluidSolver::densityRateRange(const K& kernel, double dt,
+                                                      std::size_t lo, std::size_t hi) {
+  double *x = ps_.x.data(), *y = ps_.y.data(), *rho = ps_.rho.data();
   const std::int32_t* kind = ps_.kind.data();
   double *drho = ps_.drho.data(), *xsx = ps_.xsx.data(), *xsy = ps_.xsy.data();
+  const bool continuity = params_.density == "continuity";
   const Xsph_Monaghan1989 xsph = xsph_;
   const NeighbourData* pk = pack_.data();
   for (std::size_t i = lo; i < hi; ++i) {
-    if (kind[i] != kFluid) continue;
-    const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], rhoi = rho[i];
+    if (kind[i] != kFluid) {
+      if (kind[i] == kStructure) {  // moving boundary: drifts with its given velocity
+        x[i] += dt * pk[i].vx;
+        y[i] += dt * pk[i].vy;
+      }
+      continue;
+    }
+    const NeighbourData& self = pk[i];
+    const double xi = self.x, yi = self.y, vxi = self.vx, vyi = self.vy, rhoi = self.rho;
     double d = 0, sx = 0, sy = 0;
     const auto list = list_.of(i);
     for (std::size_t off = 0; off < list.size(); off += kBlock) {
@@ -326,6 +331,9 @@ SPHDEM_LOOP_CLONES void FluidSolver::densityRateRange(const K& kernel, std::size
     drho[i] = d;
     xsx[i] = sx;
     xsy[i] = sy;
+    x[i] += dt * (vxi + sx);
+    y[i] += dt * (vyi + sy);
+    if (continuity) rho[i] += dt * d;
   }
 }
 
@@ -355,7 +363,8 @@ void FluidSolver::summationDensityWith(const K& kernel) {
 }
 
 // Adami et al. (2012), Eq. (27) with the wall's own acceleration neglected: the wall pressure
-// balances the fluid's weight between the fluid particle and the wall particle.
+// balances the fluid's weight between the fluid particle and the wall particle. Keeps the
+// walls' entries of the pack (made before, for the force pass) in step.
 template <class K>
 void FluidSolver::boundaryPressureWith(const K& kernel) {
   const std::size_t n = ps_.size();
@@ -365,6 +374,7 @@ void FluidSolver::boundaryPressureWith(const K& kernel) {
   const double gx = gravity_[0], gy = gravity_[1];
   const Eos_Tait eos = eos_;
   const double rho0 = params_.referenceDensity;
+  NeighbourData* pk = pack_.data();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     if (kind[i] == kFluid) continue;
@@ -380,6 +390,8 @@ void FluidSolver::boundaryPressureWith(const K& kernel) {
     pb[i] = pw;
     rhob[i] = pw > 0 ? eos.density(pw) : rho0;
     pr2[i] = pw / (rhob[i] * rhob[i]);
+    pk[i].rho = rhob[i];
+    pk[i].pOverRho2 = pr2[i];
   }
 }
 
@@ -390,16 +402,16 @@ void FluidSolver::boundaryPressureWith(const K& kernel) {
 // reaction f_i = Σ_{j fluid} m_i m_j g_ij, the exact opposite of what they exerted.
 // Blocked like the density rate: gather, vectorised pair terms, sums in list order.
 template <class K>
-void FluidSolver::forcePassWith(const K& kernel) {
+void FluidSolver::forcePassWith(const K& kernel, bool kick, double halfDt) {
   const bool art = artificial_.alphaCh > 0;
   const int clump = antiClump_.epsilon > 0 ? (antiClump_.exponent == 4 ? 4 : -1) : 0;
   auto run = [&]<bool A>(std::bool_constant<A>) {
     if (clump == 4)
-      forceLoop<A, 4>(kernel);
+      forceLoop<A, 4>(kernel, kick, halfDt);
     else if (clump == 0)
-      forceLoop<A, 0>(kernel);
+      forceLoop<A, 0>(kernel, kick, halfDt);
     else
-      forceLoop<A, -1>(kernel);
+      forceLoop<A, -1>(kernel, kick, halfDt);
   };
   if (art)
     run(std::true_type{});
@@ -407,8 +419,9 @@ void FluidSolver::forcePassWith(const K& kernel) {
     run(std::false_type{});
 }
 
+// The pack is made by equationOfStateAndPack() or packNeighbours() (+ boundaryPressure()).
 template <bool UseArt, int Clump, class K>
-void FluidSolver::forceLoop(const K& kernel) {
+void FluidSolver::forceLoop(const K& kernel, bool kick, double halfDt) {
   const std::size_t n = ps_.size(), chunks = (n + kChunk - 1) / kChunk;
   if (!structureIndex_.empty()) {
     structFx_.resize(n);
@@ -416,11 +429,11 @@ void FluidSolver::forceLoop(const K& kernel) {
     onFluidX_.assign(n, 0.0);
     onFluidY_.assign(n, 0.0);
   }
-  packNeighbours();
   double maxA2 = 0, maxV2 = 0;
 #pragma omp parallel for schedule(dynamic, 1) reduction(max : maxA2, maxV2)
   for (std::size_t ch = 0; ch < chunks; ++ch) {
-    const auto [a2, v2] = forceRange<UseArt, Clump>(kernel, ch * kChunk, std::min(n, (ch + 1) * kChunk));
+    const auto [a2, v2] = forceRange<UseArt, Clump>(kernel, kick, halfDt, ch * kChunk,
+                                                    std::min(n, (ch + 1) * kChunk));
     maxA2 = std::max(maxA2, a2);
     maxV2 = std::max(maxV2, v2);
   }
@@ -428,11 +441,14 @@ void FluidSolver::forceLoop(const K& kernel) {
   maxSpeed_ = std::sqrt(maxV2);
 }
 
+// With `kick`, the closing half kick of a fluid particle follows its force (its own velocity
+// only: the neighbours read the pack), so v and a are not streamed again.
 template <bool UseArt, int Clump, class K>
-SPHDEM_LOOP_CLONES std::array<double, 2> FluidSolver::forceRange(const K& kernel, std::size_t lo,
+SPHDEM_LOOP_CLONES std::array<double, 2> FluidSolver::forceRange(const K& kernel, bool kick,
+                                                                 double halfDt, std::size_t lo,
                                                                  std::size_t hi) {
-  const double *x = ps_.x.data(), *y = ps_.y.data(), *vx = ps_.vx.data(), *vy = ps_.vy.data();
-  const double *m = ps_.m.data(), *rho = ps_.rho.data(), *pr2 = pOverRho2_.data();
+  double *vx = ps_.vx.data(), *vy = ps_.vy.data();
+  const double* m = ps_.m.data();
   const std::int32_t* kind = ps_.kind.data();
   double *ax = ps_.ax.data(), *ay = ps_.ay.data();
   const Viscosity_Morris1997 visc = viscosity_;
@@ -449,7 +465,9 @@ SPHDEM_LOOP_CLONES std::array<double, 2> FluidSolver::forceRange(const K& kernel
   for (std::size_t i = lo; i < hi; ++i) {
     const std::int32_t ki = kind[i];
     if (ki != kFluid && ki != kStructure) continue;
-    const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], rhoi = rho[i], pi = pr2[i];
+    const NeighbourData& self = pk[i];
+    const double xi = self.x, yi = self.y, vxi = self.vx, vyi = self.vy, rhoi = self.rho;
+    const double pi = self.pOverRho2;
     const bool structure = ki == kStructure;
     double sx = 0, sy = 0, fromStructX = 0, fromStructY = 0;
     const auto list = list_.of(i);  // (a structure particle lists fluid only)
@@ -497,6 +515,10 @@ SPHDEM_LOOP_CLONES std::array<double, 2> FluidSolver::forceRange(const K& kernel
     ay[i] = sy + gy;
     maxA2 = std::max(maxA2, ax[i] * ax[i] + ay[i] * ay[i]);
     maxV2 = std::max(maxV2, vxi * vxi + vyi * vyi);
+    if (kick) {
+      vx[i] += halfDt * ax[i];
+      vy[i] += halfDt * ay[i];
+    }
   }
   return {maxA2, maxV2};
 }

@@ -126,23 +126,27 @@ class FluidSolver {
  private:
   void initialise();
   double autoMassFactor() const;
-  void kick(double halfDt);
-  void drift(double dt);
+  // The step's passes over memory; kicks, drift and the equation of state ride along in the
+  // passes that read the same particles anyway (fluid_sph/README.md, Performance).
+  void kickAndPack(double halfDt);
   void findNeighbours();
   void summationDensity();
-  void equationOfState();
-  void densityRatePass();
-  void forcePass();
+  void equationOfStateAndPack();
+  void densityRateAndDrift(double dt);
+  /// Forces at the current state; with `kick`, also v += halfDt a (the closing half kick).
+  void forcePass(bool kick = false, double halfDt = 0.0);
   void boundaryPressure();
-  template <class K> void densityRatePassWith(const K& kernel);
+  template <class K> void densityRatePassWith(const K& kernel, double dt);
   template <class K> void summationDensityWith(const K& kernel);
-  template <class K> void forcePassWith(const K& kernel);
-  template <bool UseXsph, class K> void densityRateLoop(const K& kernel);
+  template <class K> void forcePassWith(const K& kernel, bool kick, double halfDt);
+  template <bool UseXsph, class K> void densityRateLoop(const K& kernel, double dt);
   template <bool UseXsph, class K>
-  void densityRateRange(const K& kernel, std::size_t lo, std::size_t hi);
-  template <bool UseArt, int Clump, class K> void forceLoop(const K& kernel);
+  void densityRateRange(const K& kernel, double dt, std::size_t lo, std::size_t hi);
   template <bool UseArt, int Clump, class K>
-  std::array<double, 2> forceRange(const K& kernel, std::size_t lo, std::size_t hi);
+  void forceLoop(const K& kernel, bool kick, double halfDt);
+  template <bool UseArt, int Clump, class K>
+  std::array<double, 2> forceRange(const K& kernel, bool kick, double halfDt, std::size_t lo,
+                                   std::size_t hi);
   template <class K> void boundaryPressureWith(const K& kernel);
   void updateStructureIndex();
   void removeStructureParticles();
@@ -159,8 +163,9 @@ class FluidSolver {
   ParticleSet ps_;
   neighbours::CellGrid grid_;
   NeighbourList list_;
-  // What the neighbour loops read of a neighbour j, packed into one cache line, refreshed
-  // before each loop (packNeighbours): one line per neighbour instead of one per array.
+  // What the neighbour loops read of a particle (its own data and its neighbours'), packed into
+  // one cache line, refreshed before each loop (kickAndPack, equationOfStateAndPack, or
+  // packNeighbours): one line per neighbour instead of one per array.
   struct alignas(64) NeighbourData {
     double x, y, vx, vy, rho, m, pOverRho2, fluid;  // fluid: 1 for a fluid particle, else 0
   };
