@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 
 // SPHDEM_FLUID_CLONES: see FluidSolver.cpp.
 #if defined(SPHDEM_FLUID_CLONES)
@@ -15,6 +16,13 @@
 #else
 #define SPHDEM_INLINE
 #endif
+// The AVX2 list test (listParticleAvx2): where the clones are built (x86-64 GCC/Clang), picked
+// at run time, or always where the whole build targets AVX2 (-march=native on such a CPU).
+#if defined(SPHDEM_FLUID_CLONES) || defined(__AVX2__)
+#define SPHDEM_LIST_AVX2 1
+#include <immintrin.h>
+#define SPHDEM_AVX2_TARGET __attribute__((target("avx2,popcnt")))
+#endif
 
 namespace sphdem::fluid {
 
@@ -22,6 +30,78 @@ namespace {
 constexpr std::int32_t kFluid = static_cast<std::int32_t>(Kind::Fluid);
 constexpr std::int32_t kBoundary = static_cast<std::int32_t>(Kind::Boundary);
 constexpr std::int32_t kRun = 128;  // candidates tested per vectorised run
+constexpr std::size_t kPad = 8;     // slack after a list: the AVX2 test stores 8 at a time
+
+#if defined(SPHDEM_LIST_AVX2)
+// kCompress[m]: the positions of the set bits of m (ascending), as vpermd lane indices.
+constexpr std::array<std::array<std::int32_t, 8>, 256> makeCompressTable() {
+  std::array<std::array<std::int32_t, 8>, 256> t{};
+  for (int m = 0; m < 256; ++m) {
+    int k = 0;
+    for (int b = 0; b < 8; ++b)
+      if (m & (1 << b)) t[m][k++] = b;
+  }
+  return t;
+}
+alignas(32) constexpr auto kCompress = makeCompressTable();
+
+// Profile (callgrind, 20k dam break): the list build was 35 % of the step's instructions, most of
+// it the scalar compaction (8 instructions per candidate, a chain through the count). Here 8
+// candidates at a time: r² as in listRun (same operations, no FMA), the hit mask, and the hits'
+// indices moved to the front with one permute and stored together. Same lists, same order.
+SPHDEM_AVX2_TARGET std::size_t listParticleAvx2(const double* xs, const double* ys,
+                                                const std::int32_t* sorted,
+                                                const std::int32_t* fluidS, std::size_t n,
+                                                std::int32_t self, bool fluid, double r2max,
+                                                const std::int32_t* rb, const std::int32_t* re,
+                                                int ranges, std::int32_t* out) {
+  const __m256d xi = _mm256_set1_pd(xs[self]), yi = _mm256_set1_pd(ys[self]);
+  const __m256d lim = _mm256_set1_pd(r2max);
+  const __m256i zero = _mm256_setzero_si256();
+  std::size_t c = 0;
+  for (int r = 0; r < ranges; ++r) {
+    std::int32_t k = rb[r];
+    const std::int32_t e = re[r];
+    for (; k < e && static_cast<std::size_t>(k) + 8 <= n; k += 8) {
+      const __m256d dx0 = _mm256_sub_pd(xi, _mm256_loadu_pd(xs + k));
+      const __m256d dy0 = _mm256_sub_pd(yi, _mm256_loadu_pd(ys + k));
+      const __m256d dx1 = _mm256_sub_pd(xi, _mm256_loadu_pd(xs + k + 4));
+      const __m256d dy1 = _mm256_sub_pd(yi, _mm256_loadu_pd(ys + k + 4));
+      const __m256d r20 = _mm256_add_pd(_mm256_mul_pd(dx0, dx0), _mm256_mul_pd(dy0, dy0));
+      const __m256d r21 = _mm256_add_pd(_mm256_mul_pd(dx1, dx1), _mm256_mul_pd(dy1, dy1));
+      unsigned mask = static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(r20, lim, _CMP_LT_OQ))) |
+                      static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(r21, lim, _CMP_LT_OQ))) << 4;
+      if (!fluid) {  // walls and structure list fluid neighbours only
+        const __m256i f = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(fluidS + k));
+        mask &= static_cast<unsigned>(
+            _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(f, zero))));
+      }
+      if (self >= k && self < k + 8) mask &= ~(1u << (self - k));
+      if (e - k < 8) mask &= (1u << (e - k)) - 1u;
+      const __m256i idx = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(sorted + k));
+      const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress[mask].data()));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + c),
+                          _mm256_permutevar8x32_epi32(idx, perm));
+      c += static_cast<std::size_t>(_mm_popcnt_u32(mask));
+    }
+    for (; k < e; ++k) {  // the last few of the arrays, one at a time
+      const double dx = xs[self] - xs[k], dy = ys[self] - ys[k];
+      out[c] = sorted[k];
+      c += static_cast<std::size_t>((dx * dx + dy * dy < r2max) & (k != self) &
+                                    (fluid || fluidS[k] != 0));
+    }
+  }
+  return c;
+}
+
+bool haveAvx2() {
+#if defined(__AVX2__)
+  return true;
+#else
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt");
+#endif
+}
+#endif
 }  // namespace
 
 // One thread's contiguous range of particles into its segment.
@@ -41,11 +121,17 @@ SPHDEM_LIST_CLONES NeighbourList::Totals NeighbourList::buildRange(const Inputs&
     const int ranges = in.grid->candidateRanges(i, rb, re);
     std::size_t candidates = 0;
     for (int r = 0; r < ranges; ++r) candidates += static_cast<std::size_t>(re[r] - rb[r]);
-    if (used + candidates > seg.size())  // grows during the first steps only
-      seg.resize(std::max(seg.size() + seg.size() / 2, used + candidates + 24 * (hi - i)));
+    if (used + candidates + kPad > seg.size())  // grows during the first steps only
+      seg.resize(std::max(seg.size() + seg.size() / 2, used + candidates + kPad + 24 * (hi - i)));
     std::int32_t* out = seg.data() + used;
     std::size_t c = 0;
-    for (int r = 0; r < ranges; ++r) c = listRun(in, i, fluid, rb[r], re[r], out, c);
+#if defined(SPHDEM_LIST_AVX2)
+    if (in.avx2)
+      c = listParticleAvx2(in.x, in.y, in.sorted, in.fluid, in.n, in.rank[i], fluid, in.r2max,
+                           rb, re, ranges, out);
+    else
+#endif
+      for (int r = 0; r < ranges; ++r) c = listRun(in, i, fluid, rb[r], re[r], out, c);
     counts_[i] = static_cast<std::int32_t>(c);
     used += c;
     t.maxCount = std::max(t.maxCount, static_cast<int>(c));
@@ -157,7 +243,12 @@ void NeighbourList::build(const neighbours::CellGrid& grid, const ParticleSet& p
 
   long long pairs = 0, listedFluid = 0;
   int maxCount = 0;
-  const Inputs in{&grid, xs, ys, sorted, rank_.data(), fluidS, kind, r2max, wallLists};
+#if defined(SPHDEM_LIST_AVX2)
+  static const bool avx2 = haveAvx2();
+#else
+  const bool avx2 = false;
+#endif
+  const Inputs in{&grid, xs, ys, sorted, rank_.data(), fluidS, kind, n, r2max, wallLists, avx2};
 #pragma omp parallel reduction(+ : pairs, listedFluid) reduction(max : maxCount)
   for (int r = omp_get_thread_num(); r < threads; r += omp_get_num_threads()) {
     const std::size_t lo = bounds_[static_cast<std::size_t>(r)];

@@ -42,8 +42,10 @@ class NeighbourList {
     const double *x, *y;                        // positions in cell order
     const std::int32_t *sorted, *rank, *fluid;  // cell order -> index, index -> cell order
     const std::int32_t* kind;
+    std::size_t n;  // particles
     double r2max;
     bool wallLists;
+    bool avx2;  // the list test of listParticleAvx2 (NeighbourList.cpp)
   };
   struct Totals {
     long long pairs = 0, listedFluid = 0;
