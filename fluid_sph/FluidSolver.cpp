@@ -29,6 +29,63 @@ constexpr std::int32_t kStructure = static_cast<std::int32_t>(Kind::Structure);
 constexpr std::size_t kBlock = 64;
 constexpr std::size_t kChunk = 256;
 
+#if defined(__GNUC__)
+#define SPHDEM_ALWAYS_INLINE __attribute__((always_inline))
+#else
+#define SPHDEM_ALWAYS_INLINE
+#endif
+
+// One block of neighbours, component by component (what the vectorised pair loops read).
+struct alignas(64) Gathered {
+  double x[kBlock], y[kBlock], vx[kBlock], vy[kBlock];
+  double rho[kBlock], m[kBlock], pOverRho2[kBlock], fluid[kBlock];
+};
+
+// Profile (callgrind, 20k): the gather was ~15 of the ~45 instructions per neighbour of each
+// pair loop (7 scalar loads and stores). Each pack line is two 4-double halves; four lines are
+// transposed with eight shuffles per half and stored 4 at a time. Plain copies: same values.
+template <class Pack>
+SPHDEM_ALWAYS_INLINE inline void gatherBlock(const Pack* pk, const std::int32_t* idx,
+                                             std::size_t nb, Gathered& g) {
+  typedef double v4d __attribute__((vector_size(32)));
+  typedef long long v4i __attribute__((vector_size(32)));
+  static_assert(sizeof(Pack) == 64);
+  std::size_t c = 0;
+  for (; c + 4 <= nb; c += 4) {
+    const double* line[4] = {reinterpret_cast<const double*>(pk + idx[c]),
+                             reinterpret_cast<const double*>(pk + idx[c + 1]),
+                             reinterpret_cast<const double*>(pk + idx[c + 2]),
+                             reinterpret_cast<const double*>(pk + idx[c + 3])};
+    // Half h of the four lines (fields 4h .. 4h+3) into a[c..c+3], b[..], d[..], e[..].
+    auto transpose = [&](int h, double* a, double* b, double* d, double* e) SPHDEM_ALWAYS_INLINE {
+      v4d r0, r1, r2, r3;
+      __builtin_memcpy(&r0, line[0] + 4 * h, sizeof r0);
+      __builtin_memcpy(&r1, line[1] + 4 * h, sizeof r1);
+      __builtin_memcpy(&r2, line[2] + 4 * h, sizeof r2);
+      __builtin_memcpy(&r3, line[3] + 4 * h, sizeof r3);
+      const v4d t0 = __builtin_shuffle(r0, r1, v4i{0, 4, 2, 6});  // a0 a1 d0 d1
+      const v4d t1 = __builtin_shuffle(r0, r1, v4i{1, 5, 3, 7});  // b0 b1 e0 e1
+      const v4d t2 = __builtin_shuffle(r2, r3, v4i{0, 4, 2, 6});
+      const v4d t3 = __builtin_shuffle(r2, r3, v4i{1, 5, 3, 7});
+      const v4d va = __builtin_shuffle(t0, t2, v4i{0, 1, 4, 5});
+      const v4d vb = __builtin_shuffle(t1, t3, v4i{0, 1, 4, 5});
+      const v4d vd = __builtin_shuffle(t0, t2, v4i{2, 3, 6, 7});
+      const v4d ve = __builtin_shuffle(t1, t3, v4i{2, 3, 6, 7});
+      __builtin_memcpy(a + c, &va, sizeof va);
+      __builtin_memcpy(b + c, &vb, sizeof vb);
+      __builtin_memcpy(d + c, &vd, sizeof vd);
+      __builtin_memcpy(e + c, &ve, sizeof ve);
+    };
+    transpose(0, g.x, g.y, g.vx, g.vy);
+    transpose(1, g.rho, g.m, g.pOverRho2, g.fluid);
+  }
+  for (; c < nb; ++c) {
+    const Pack& q = pk[idx[c]];
+    g.x[c] = q.x, g.y[c] = q.y, g.vx[c] = q.vx, g.vy[c] = q.vy;
+    g.rho[c] = q.rho, g.m[c] = q.m, g.pOverRho2[c] = q.pOverRho2, g.fluid[c] = q.fluid;
+  }
+}
+
 double soundSpeedOf(const FluidParams& p, const GeometryInfo& g, double gravity) {
   const double vMax =
       p.referenceVelocity > 0 ? p.referenceVelocity : std::sqrt(2.0 * gravity * g.fluidDepth);
@@ -305,13 +362,11 @@ SPHDEM_LOOP_CLONES void FluidSolver::densityRateRange(const K& kernel, double dt
     const auto list = list_.of(i);
     for (std::size_t off = 0; off < list.size(); off += kBlock) {
       const std::size_t nb = std::min(kBlock, list.size() - off);
-      alignas(64) double bx[kBlock], by[kBlock], bvx[kBlock], bvy[kBlock], bm[kBlock];
-      alignas(64) double brho[kBlock], bfl[kBlock], td[kBlock], tx[kBlock], ty[kBlock];
-      for (std::size_t c = 0; c < nb; ++c) {
-        const NeighbourData& q = pk[list[off + c]];
-        bx[c] = q.x, by[c] = q.y, bvx[c] = q.vx, bvy[c] = q.vy, bm[c] = q.m, brho[c] = q.rho;
-        bfl[c] = q.fluid;
-      }
+      Gathered g;
+      gatherBlock(pk, list.data() + off, nb, g);
+      const double *bx = g.x, *by = g.y, *bvx = g.vx, *bvy = g.vy, *bm = g.m, *brho = g.rho;
+      const double* bfl = g.fluid;
+      alignas(64) double td[kBlock], tx[kBlock], ty[kBlock];
       for (std::size_t c = 0; c < nb; ++c) {
         const double dx = xi - bx[c], dy = yi - by[c];
         const double r = std::sqrt(dx * dx + dy * dy);
@@ -473,13 +528,11 @@ SPHDEM_LOOP_CLONES std::array<double, 2> FluidSolver::forceRange(const K& kernel
     const auto list = list_.of(i);  // (a structure particle lists fluid only)
     for (std::size_t off = 0; off < list.size(); off += kBlock) {
       const std::size_t nb = std::min(kBlock, list.size() - off);
-      alignas(64) double bx[kBlock], by[kBlock], bvx[kBlock], bvy[kBlock], bm[kBlock];
-      alignas(64) double brho[kBlock], bpr[kBlock], tx[kBlock], ty[kBlock];
-      for (std::size_t c = 0; c < nb; ++c) {
-        const NeighbourData& q = pk[list[off + c]];
-        bx[c] = q.x, by[c] = q.y, bvx[c] = q.vx, bvy[c] = q.vy, bm[c] = q.m, brho[c] = q.rho;
-        bpr[c] = q.pOverRho2;
-      }
+      Gathered g;
+      gatherBlock(pk, list.data() + off, nb, g);
+      const double *bx = g.x, *by = g.y, *bvx = g.vx, *bvy = g.vy, *bm = g.m, *brho = g.rho;
+      const double* bpr = g.pOverRho2;
+      alignas(64) double tx[kBlock], ty[kBlock];
       for (std::size_t c = 0; c < nb; ++c) {
         const double dx = xi - bx[c], dy = yi - by[c];
         const double r2 = dx * dx + dy * dy;
