@@ -2,7 +2,8 @@
 # Launches a coupled run: the coupler, fluid_sph and solid_dem on one case file.
 #
 #   scripts/run_coupled.sh CASE.toml [--out DIR] [--threads N] [--build DIR] [--restart]
-#       [--debug solid|fluid [--debugger "gdb --args"]] [--manual solid|fluid] [-- extra args]
+#       [--cpu auto|none|K] [--debug solid|fluid [--debugger "gdb --args"]]
+#       [--manual solid|fluid] [-- extra args]
 #
 # Each program's log goes to DIR/<program>.log (DIR defaults to runs/<case file name>). The
 # coupler's progress is shown while it runs. If any of the three exits non-zero the others are
@@ -15,9 +16,14 @@
 # background; --manual SIDE starts the others and prints the command to start SIDE by hand.
 # Both run on DIR/case_debug.toml, the case with [coupling] timeout and connect_timeout set to
 # $SPHDEM_DEBUG_TIMEOUT (default 86400 s), so a side stopped at a breakpoint is not taken for dead.
+# --cpu: with one thread (the default) the three processes share one CPU (taskset): the
+# serial-explicit scheme runs one side at a time, and a message to a process asleep on another
+# CPU costs a cross-CPU wake-up at every hop (elastic gate, 2-core VM: 27 % of the wall time
+# saved). auto (default) takes the least busy CPU of those allowed, K that CPU, none no pinning
+# (always none with --threads > 1).
 set -uo pipefail
 
-usage() { sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 [ $# -ge 1 ] || usage
 case_file=$1; shift
 [ -f "$case_file" ] || { echo "run_coupled: case file '$case_file' not found" >&2; exit 2; }
@@ -29,6 +35,7 @@ extra=()
 debug_side=""
 manual_side=""
 restart=()
+cpu=auto
 debugger="gdb --args"
 while [ $# -gt 0 ]; do
   case $1 in
@@ -39,6 +46,7 @@ while [ $# -gt 0 ]; do
     --manual) manual_side=$2; shift 2 ;;
     --debugger) debugger=$2; shift 2 ;;
     --restart) restart=(--restart); shift ;;
+    --cpu) cpu=$2; shift 2 ;;
     --) shift; extra=("$@"); break ;;
     -h|--help) usage ;;
     *) echo "run_coupled: unknown option '$1'" >&2; usage ;;
@@ -86,6 +94,32 @@ PY
   case_file="$out/case_debug.toml"
 fi
 
+# One CPU for the three (see --cpu above): auto picks the allowed CPU that was idlest over 0.1 s.
+pin=()
+case $cpu in
+  none) ;;
+  auto|[0-9]*)
+    if [ "$threads" = 1 ]; then
+      if [ "$cpu" = auto ]; then
+        cpu=$(/usr/bin/python3 - <<'PY'
+import os, time
+def idle():
+    out = {}
+    for line in open("/proc/stat"):
+        f = line.split()
+        if f[0].startswith("cpu") and f[0] != "cpu":
+            out[int(f[0][3:])] = int(f[4]) + int(f[5])  # idle + iowait
+    return out
+a = idle(); time.sleep(0.1); b = idle()
+print(max(sorted(os.sched_getaffinity(0)), key=lambda c: b.get(c, 0) - a.get(c, 0)))
+PY
+        ) || cpu=""
+      fi
+      [ -n "$cpu" ] && pin=(taskset -c "$cpu")
+    fi ;;
+  *) echo "run_coupled: --cpu takes auto, none or a CPU number, not '$cpu'" >&2; exit 2 ;;
+esac
+
 declare -A pid_of name_of
 start() {  # start NAME COMMAND...
   local name=$1; shift
@@ -99,7 +133,7 @@ start() {  # start NAME COMMAND...
     fi
     return
   fi
-  "$@" >"$out/$name.out" 2>&1 </dev/null &
+  "${pin[@]}" "$@" >"$out/$name.out" 2>&1 </dev/null &
   pid_of[$name]=$!
   name_of[$!]=$name
 }
@@ -144,6 +178,7 @@ else
   start solid "$build/solid_dem/solid_dem" "$case_file" --coupled --out "$out" --threads "$threads" "${extra[@]}"
 fi
 for n in coupler fluid solid; do echo "$n=${pid_of[$n]:-}"; done >"$out/pids"
+[ ${#pin[@]} -eq 0 ] || echo "run_coupled: the three share CPU $cpu (--cpu none: no pinning)"
 echo "run_coupled: coupler ${pid_of[coupler]}, fluid ${pid_of[fluid]:-(${debug_side:+debugger}${manual_side:+by hand})}, solid ${pid_of[solid]:-(${debug_side:+debugger}${manual_side:+by hand})}; logs in $out/"
 if [ -n "$debug_side" ]; then
   eval "dbg=($debugger)"  # the user's words, quotes honoured

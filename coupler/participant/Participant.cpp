@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 
 #include "Channel.hpp"
@@ -13,6 +14,17 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+/// CPU time of the calling thread (s). Compute is counted in it, not in wall time: a solver
+/// that shares a CPU with the coupler and the other side (scripts/run_coupled.sh pins them
+/// together) is often preempted between its send and its next receive, and wall time then
+/// booked the other side's work as this side's compute (measured: the two computes summed to
+/// 123 % of the run's wall time).
+double threadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 // A step that leaves less than this fraction of the window counts as reaching its end.
 constexpr double kWindowTolerance = 1e-9;
@@ -38,7 +50,7 @@ void Participant::expectPhase(Phase p, const char* call) const {
 
 void Participant::receiveInto(void* out, int expectedBody, const char* what, double timeoutSeconds) {
   auto* envelope = static_cast<v1::Envelope*>(out);
-  sinceLast_.computeSeconds += secondsSince(lastMark_);
+  sinceLast_.computeSeconds += threadCpuSeconds() - lastMark_;
   auto waitStart = Clock::now();
   const auto timeout =
       std::chrono::milliseconds(static_cast<long long>(std::llround(timeoutSeconds * 1000.0)));
@@ -77,7 +89,7 @@ void Participant::receiveInto(void* out, int expectedBody, const char* what, dou
     break;
   }
   sinceLast_.waitSeconds += secondsSince(waitStart);
-  lastMark_ = Clock::now();
+  lastMark_ = threadCpuSeconds();
 }
 
 void Participant::noteExchange() {
@@ -90,7 +102,7 @@ void Participant::initialize() {
   expectPhase(Phase::Created, "initialize()");
   channel_ = std::make_unique<Channel>(Channel::Kind::Dealer, options_.endpoint,
                                        roleName(options_.role));
-  lastMark_ = Clock::now();
+  lastMark_ = threadCpuSeconds();
   v1::Envelope hello;
   auto* h = hello.mutable_hello();
   h->set_participant(options_.name);
@@ -158,8 +170,8 @@ void Participant::writeState(const InterfaceState& state) {
   m->set_window(window_);
   m->set_time(time());
   validate(view(*m), std::string("local solid (") + options_.name + ")");  // what is sent
-  sinceLast_.computeSeconds += secondsSince(lastMark_);
-  lastMark_ = Clock::now();
+  sinceLast_.computeSeconds += threadCpuSeconds() - lastMark_;
+  lastMark_ = threadCpuSeconds();
   m->set_compute_s(sinceLast_.computeSeconds);
   m->set_wait_s(sinceLast_.waitSeconds);
   channel_->send(e);
@@ -212,8 +224,8 @@ void Participant::writeForces(const InterfaceForces& forces) {
   m->set_window(window_);
   m->set_time(startTime_ + static_cast<double>(window_) * windowSize_);
   validate(view(*m), stateIds_, std::string("local fluid (") + options_.name + ")");
-  sinceLast_.computeSeconds += secondsSince(lastMark_);
-  lastMark_ = Clock::now();
+  sinceLast_.computeSeconds += threadCpuSeconds() - lastMark_;
+  lastMark_ = threadCpuSeconds();
   m->set_compute_s(sinceLast_.computeSeconds);
   m->set_wait_s(sinceLast_.waitSeconds);
   channel_->send(e);

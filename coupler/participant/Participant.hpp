@@ -48,7 +48,7 @@ struct ParticipantOptions {
 
 /// Compute and wait time, as measured by the participant.
 struct Timing {
-  double computeSeconds = 0;  // between receives, i.e. the solver's work
+  double computeSeconds = 0;  // CPU time of the calling thread between messages: the solver's work
   double waitSeconds = 0;     // blocked waiting for the coupler
 };
 
@@ -134,7 +134,7 @@ class Participant {
   std::vector<std::int64_t> stateIds_;
   Timing sinceLast_;
   Timing total_;
-  std::chrono::steady_clock::time_point lastMark_;
+  double lastMark_ = 0;  // CPU time of the calling thread at the last receive or send
 };
 
 }  // namespace sphdem::coupling
