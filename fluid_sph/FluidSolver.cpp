@@ -251,7 +251,7 @@ void FluidSolver::kickAndPack(double halfDt) {
 
 void FluidSolver::findNeighbours() {
   const double radius = asKernel(kernel_).support();
-  grid_.build(ps_.x, ps_.y, radius);
+  grid_.buildParallel(ps_.x, ps_.y, radius);
   if (params_.sortInterval > 0 && steps_ % params_.sortInterval == 0) {
     auto order = grid_.cellOrder();
     order_.assign(order.begin(), order.end());
@@ -263,7 +263,7 @@ void FluidSolver::findNeighbours() {
         a->swap(scratch_);
       }
     }
-    grid_.build(ps_.x, ps_.y, radius);
+    grid_.buildParallel(ps_.x, ps_.y, radius);
     updateStructureIndex();
   }
   list_.build(grid_, ps_, radius, params_.boundaryPressure == "extrapolated");
