@@ -87,6 +87,11 @@ SeriesWriter::SeriesWriter(std::string h5Path, std::string group, std::vector<st
 }
 
 SeriesWriter::~SeriesWriter() {
+  try {
+    flush();
+  } catch (const std::exception&) {
+    // A destructor cannot report it; flush() had its chance to throw while the run went on.
+  }
   for (auto d : datasets_) H5Dclose(d);
   if (group_ >= 0) H5Gclose(group_);
   if (file_ >= 0) H5Fclose(file_);
@@ -95,23 +100,38 @@ SeriesWriter::~SeriesWriter() {
 void SeriesWriter::append(const std::vector<double>& row) {
   if (row.size() != columns_.size())
     throw std::logic_error("SeriesWriter::append: row size does not match the columns");
-  hsize_t newSize[1] = {rows_ + 1}, start[1] = {rows_}, count[1] = {1};
+  if (pending_.size() != columns_.size()) pending_.resize(columns_.size());
+  if (pendingRows_ == 0) firstPending_ = std::chrono::steady_clock::now();
+  for (std::size_t c = 0; c < columns_.size(); ++c) pending_[c].push_back(row[c]);
+  ++pendingRows_;
+  if (pendingRows_ >= kFlushRows ||
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - firstPending_).count() >=
+          kFlushSeconds)
+    flush();
+}
+
+void SeriesWriter::flush() {
+  if (pendingRows_ == 0) return;
+  hsize_t newSize[1] = {rows_ + pendingRows_}, start[1] = {rows_}, count[1] = {pendingRows_};
   for (std::size_t c = 0; c < columns_.size(); ++c) {
     hid_t ds = datasets_[c];
     H5Dset_extent(ds, newSize);
     hid_t fileSpace = H5Dget_space(ds);
     H5Sselect_hyperslab(fileSpace, H5S_SELECT_SET, start, nullptr, count, nullptr);
     hid_t memSpace = H5Screate_simple(1, count, nullptr);
-    herr_t rc = H5Dwrite(ds, H5T_NATIVE_DOUBLE, memSpace, fileSpace, H5P_DEFAULT, &row[c]);
+    herr_t rc = H5Dwrite(ds, H5T_NATIVE_DOUBLE, memSpace, fileSpace, H5P_DEFAULT, pending_[c].data());
     H5Sclose(memSpace);
     H5Sclose(fileSpace);
     if (rc < 0) throw IoError(path_ + ": cannot append to " + columns_[c] + " (disk full?)");
   }
-  ++rows_;
+  rows_ += pendingRows_;
+  pendingRows_ = 0;
+  for (auto& p : pending_) p.clear();
   H5Fflush(file_, H5F_SCOPE_GLOBAL);
 }
 
 void SeriesWriter::setAttribute(const std::string& name, double value) {
+  flush();  // the file then holds every row so far, as a reader of the attributes expects
   if (H5Aexists(group_, name.c_str()) > 0) H5Adelete(group_, name.c_str());
   hid_t space = H5Screate(H5S_SCALAR);
   hid_t a = H5Acreate2(group_, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT);
@@ -122,6 +142,7 @@ void SeriesWriter::setAttribute(const std::string& name, double value) {
 }
 
 void SeriesWriter::setAttribute(const std::string& name, const std::string& value) {
+  flush();
   if (H5Aexists(group_, name.c_str()) > 0) H5Adelete(group_, name.c_str());
   hid_t type = H5Tcopy(H5T_C_S1);
   H5Tset_size(type, value.size() + 1);

@@ -1,6 +1,9 @@
 #pragma once
-// Named time series (one row per record, a column per quantity) in an HDF5 group, appended row
-// by row into extendible datasets and flushed after every row.
+// Named time series (one row per record, a column per quantity) in an HDF5 group, appended into
+// extendible datasets. Rows are kept in memory and written in blocks: at most kFlushRows rows or
+// kFlushSeconds after the first unwritten one, at flush(), and on destruction. (Written row by
+// row, each with its HDF5 flush, the coupler's record took 4 % of a coupled run's CPU.)
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -20,14 +23,19 @@ class SeriesWriter {
   ~SeriesWriter();
   SeriesWriter(const SeriesWriter&) = delete;
   SeriesWriter& operator=(const SeriesWriter&) = delete;
-  /// Appends one row (values in column order) and flushes.
+  static constexpr std::size_t kFlushRows = 1000;
+  static constexpr double kFlushSeconds = 1.0;
+  /// Appends one row (values in column order); written to the file within the limits above.
   void append(const std::vector<double>& row);
+  /// Writes the rows kept in memory and flushes the file. Throws IoError if the write fails.
+  void flush();
   void setAttribute(const std::string& name, double value);
   void setAttribute(const std::string& name, const std::string& value);
   /// Writes a whole 1-D dataset of doubles (or int64) under `path` (e.g. "/messages/w000001/x").
   void writeArray(const std::string& path, const std::vector<double>& values);
   void writeArray(const std::string& path, const std::vector<long long>& values);
-  std::size_t rows() const { return rows_; }
+  /// Rows appended so far (written or not).
+  std::size_t rows() const { return rows_ + pendingRows_; }
 
  private:
   std::string path_;
@@ -35,7 +43,10 @@ class SeriesWriter {
   long long file_ = -1;
   long long group_ = -1;
   std::vector<long long> datasets_;
-  std::size_t rows_ = 0;
+  std::size_t rows_ = 0;                       // in the file
+  std::vector<std::vector<double>> pending_;   // per column, rows not yet written
+  std::size_t pendingRows_ = 0;
+  std::chrono::steady_clock::time_point firstPending_;
 };
 
 }  // namespace sphdem::output

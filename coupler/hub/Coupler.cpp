@@ -251,6 +251,8 @@ void Coupler::awaitCheckpoints(std::uint64_t n) {
     throw CouplingError("coupler: expected CheckpointDone of window " + std::to_string(n) +
                         " from the " + printableId(r->from) + ", got " + bodyName(e) + " (messages out of order)");
   }
+  // A restart keeps the record's first n rows: they must be in the file before `latest` says so.
+  if (record_) record_->flush();
   CouplerCheckpoint c;
   c.window = n;
   c.time = options_.startTime + static_cast<double>(n) * options_.windowSize;

@@ -46,6 +46,8 @@ void ExchangeRecord::append(const WindowRecord& w, const InterfaceState& s,
   series_->writeArray(g + "forces/reaction", std::vector<double>{f.reactionX, f.reactionY});
 }
 
+void ExchangeRecord::flush() { series_->flush(); }
+
 void ExchangeRecord::setAttribute(const std::string& name, double value) {
   series_->setAttribute(name, value);
 }

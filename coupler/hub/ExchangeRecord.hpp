@@ -19,6 +19,8 @@ class ExchangeRecord {
   ExchangeRecord(const std::string& path, bool recordMessages, std::uint64_t resumeAtWindow = 0);
   ~ExchangeRecord();
   void append(const WindowRecord& w, const InterfaceState& s, const InterfaceForces& f);
+  /// Writes the rows kept in memory (output::SeriesWriter writes them in blocks).
+  void flush();
   void setAttribute(const std::string& name, double value);
   void setAttribute(const std::string& name, const std::string& value);
 

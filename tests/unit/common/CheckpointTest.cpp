@@ -145,3 +145,25 @@ TEST(SeriesWriterResume, CutsTheRowsAfterTheCheckpoint) {
   EXPECT_THROW(output::SeriesWriter(path, "windows", {"a", "c"}, output::SeriesWriter::Resume{1}),
                IoError);
 }
+
+// Rows are written in blocks (SeriesWriter.hpp): every row must reach the file by flush(), by
+// the row limit, and by the destructor, in order, none twice.
+TEST(SeriesWriterBlocks, EveryRowReachesTheFileOnceInOrder) {
+  const std::string path = tempPath("series_blocks.h5");
+  const std::size_t n = output::SeriesWriter::kFlushRows + 7;
+  {
+    output::SeriesWriter s(path, "windows", {"a"});
+    s.append({0.0});
+    s.append({1.0});
+    s.flush();
+    EXPECT_EQ(output::readDataset(path, "/windows/a"), (std::vector<double>{0, 1}));
+    for (std::size_t k = 2; k < n; ++k) s.append({double(k)});
+    EXPECT_EQ(s.rows(), n);
+    // The row limit wrote a block of kFlushRows (the loop takes well under kFlushSeconds); the
+    // 5 after it are still in memory.
+    EXPECT_EQ(output::readDataset(path, "/windows/a").size(), output::SeriesWriter::kFlushRows + 2);
+  }
+  const auto a = output::readDataset(path, "/windows/a");
+  ASSERT_EQ(a.size(), n);
+  for (std::size_t k = 0; k < n; ++k) EXPECT_EQ(a[k], double(k));
+}
