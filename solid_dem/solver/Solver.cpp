@@ -296,8 +296,7 @@ void Solver::step(double dt) {
   std::fill(threadBreaks_.begin(), threadBreaks_.end(), 0);
   std::fill(threadMaxMove_.begin(), threadMaxMove_.end(), 0.0);
   const double dtPrev = prevDt_;          // the increment x(t − Δt) → x(t) of Eqs. 3–5
-#pragma omp parallel if (p_.size() >= kParallelThreshold)
-  {
+  auto passes = [&] {
     bondForces(dtPrev);     // parallel bonds, Eqs. 28–29; strength, Eqs. 30–31
     contactForces(dtPrev);  // linear contact of unbonded pairs, Eqs. 1–9
 #pragma omp single
@@ -306,6 +305,15 @@ void Solver::step(double dt) {
 #pragma omp single
     measureReactions();     // what clamps and prescribed velocities supply
     integrate(dt);          // damping, then leapfrog, Eqs. 14–16
+  };
+  // One thread: no parallel region at all. A team of one still ends each for/single with a
+  // barrier that makes a futex system call (perf, elastic gate: ~6 per step, a quarter of the
+  // solid's time); outside a region the same directives run without one. Same order, same bits.
+  if (threads > 1 && p_.size() >= kParallelThreshold) {
+#pragma omp parallel
+    passes();
+  } else {
+    passes();
   }
   prevDt_ = dt;
   time_ += dt;
