@@ -100,7 +100,9 @@ class Participant:
         self._state_ids = None
         self._since = Timing()
         self._total = Timing()
-        self._mark = _time.monotonic()
+        # Compute is CPU time of this thread (proto/README.md §2): a side that shares its CPU
+        # with the others is preempted, and wall time would book their work as its compute.
+        self._mark = _time.thread_time()
 
     # --- lifecycle ------------------------------------------------------------------------
     def initialize(self) -> None:
@@ -108,7 +110,7 @@ class Participant:
         CouplingError if the coupler refuses (version, role, case) and PeerError if it is silent."""
         self._expect(Phase.CREATED, "initialize()")
         self._channel = Channel(self.endpoint, self.role)
-        self._mark = _time.monotonic()
+        self._mark = _time.thread_time()
         e = pb.Envelope()
         e.hello.participant = self.name
         e.hello.role = pb.ROLE_FLUID if self.role == "fluid" else pb.ROLE_SOLID
@@ -323,7 +325,7 @@ class Participant:
             raise CouplingError(f"Participant '{self.name}': {call} is the {role}'s call")
 
     def _stamp(self, m) -> None:
-        now = _time.monotonic()
+        now = _time.thread_time()
         self._since.compute_s += now - self._mark
         self._mark = now
         m.compute_s = self._since.compute_s
@@ -343,7 +345,7 @@ class Participant:
         """The next message for us within `timeout_s` of silence: any message (a Heartbeat too)
         restarts the deadline; Stop and Error end the run."""
         wait_start = _time.monotonic()
-        self._since.compute_s += wait_start - self._mark
+        self._since.compute_s += _time.thread_time() - self._mark
         deadline = wait_start + timeout_s
         other = "solid" if self.role == "fluid" else "fluid"
         while True:
@@ -369,7 +371,6 @@ class Participant:
                 raise CouplingError(f"Participant '{self.name}': expected {what} from the coupler, "
                                     f"got {body_name(e)}")
             break
-        now = _time.monotonic()
-        self._since.wait_s += now - wait_start
-        self._mark = now
+        self._since.wait_s += _time.monotonic() - wait_start
+        self._mark = _time.thread_time()
         return e
