@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstring>
 #include <mutex>
+#include <stdexcept>
 #include <zmq.hpp>
 
 #include "Protocol.hpp"
@@ -184,6 +185,7 @@ bool Channel::send(v1::Envelope& e, const std::string& to, bool dontWait) {
 }
 
 void Channel::forward(const Received& r, v1::Envelope& changes, const std::string& to) {
+  if (!r.frame) throw std::logic_error("Channel::forward: the message has no frame (not from receive())");
   changes.set_protocol_version(kProtocolVersion);
   changes.set_sequence(sentSequence_[to] + 1);
   const std::size_t head = r.frame->size(), tail = changes.ByteSizeLong();
