@@ -170,8 +170,9 @@ void Participant::writeState(const InterfaceState& state) {
   m->set_window(window_);
   m->set_time(time());
   validate(view(*m), std::string("local solid (") + options_.name + ")");  // what is sent
-  sinceLast_.computeSeconds += threadCpuSeconds() - lastMark_;
-  lastMark_ = threadCpuSeconds();
+  const double cpu = threadCpuSeconds();  // one clock read (a system call) for both
+  sinceLast_.computeSeconds += cpu - lastMark_;
+  lastMark_ = cpu;
   m->set_compute_s(sinceLast_.computeSeconds);
   m->set_wait_s(sinceLast_.waitSeconds);
   channel_->send(e);
@@ -224,8 +225,9 @@ void Participant::writeForces(const InterfaceForces& forces) {
   m->set_window(window_);
   m->set_time(startTime_ + static_cast<double>(window_) * windowSize_);
   validate(view(*m), stateIds_, std::string("local fluid (") + options_.name + ")");
-  sinceLast_.computeSeconds += threadCpuSeconds() - lastMark_;
-  lastMark_ = threadCpuSeconds();
+  const double cpu = threadCpuSeconds();  // one clock read (a system call) for both
+  sinceLast_.computeSeconds += cpu - lastMark_;
+  lastMark_ = cpu;
   m->set_compute_s(sinceLast_.computeSeconds);
   m->set_wait_s(sinceLast_.waitSeconds);
   channel_->send(e);
