@@ -256,12 +256,14 @@ void FluidSolver::findNeighbours() {
     auto order = grid_.cellOrder();
     order_.assign(order.begin(), order.end());
     ps_.permute(order_, scratch_, scratchInt_);
-    if (!structFx_.empty()) {
-      for (auto* a : {&structFx_, &structFy_}) {
-        scratch_.resize(a->size());
-        for (std::size_t k = 0; k < a->size(); ++k) scratch_[k] = (*a)[order_[k]];
-        a->swap(scratch_);
-      }
+    // P/ρ² too: the step that starts after the structure moved (dirty_) sorts here and then
+    // evaluates forces with the P/ρ² of the last equation of state, before its own.
+    pOverRho2_.resize(ps_.size(), 0.0);
+    for (auto* a : {&pOverRho2_, &structFx_, &structFy_}) {
+      if (a->empty()) continue;
+      scratch_.resize(a->size());
+      for (std::size_t k = 0; k < a->size(); ++k) scratch_[k] = (*a)[order_[k]];
+      a->swap(scratch_);
     }
     grid_.buildParallel(ps_.x, ps_.y, radius);
     updateStructureIndex();
