@@ -6,6 +6,7 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <mutex>
@@ -222,16 +223,24 @@ double Channel::secondsSinceSend() const {
 }
 
 std::optional<Received> Channel::receive(std::chrono::milliseconds timeout) {
-  zmq::pollitem_t item{socket_->handle(), 0, ZMQ_POLLIN, 0};
-  if (zmq::poll(&item, 1, timeout) == 0) return std::nullopt;
+  // One blocking recv under a receive timeout: zmq_poll followed by recv looked at the
+  // socket's command mailbox three or four times, each a poll and a getpid system call
+  // (strace, elastic gate: 12 of each per window in the coupler).
+  const int ms = static_cast<int>(std::clamp<long long>(timeout.count(), 0, 1LL << 30));
+  if (ms != receiveTimeoutMs_) {
+    socket_->set(zmq::sockopt::rcvtimeo, ms);
+    receiveTimeoutMs_ = ms;
+  }
   Received r;
+  auto frame = std::make_shared<zmq::message_t>();
   if (kind_ == Kind::Router) {
     zmq::message_t id;
-    (void)socket_->recv(id, zmq::recv_flags::none);
+    if (!socket_->recv(id, zmq::recv_flags::none)) return std::nullopt;  // timed out
     r.from = id.to_string();
+    (void)socket_->recv(*frame, zmq::recv_flags::none);  // the rest of a message is there
+  } else if (!socket_->recv(*frame, zmq::recv_flags::none)) {
+    return std::nullopt;
   }
-  auto frame = std::make_shared<zmq::message_t>();
-  (void)socket_->recv(*frame, zmq::recv_flags::none);
   // Drain every remaining frame: exactly one payload frame is allowed.
   bool extra = false;
   while (socket_->get(zmq::sockopt::rcvmore)) {

@@ -75,6 +75,7 @@ class Channel {
   bool sendFrame(zmq::message_t& frame, const v1::Envelope& e, const std::string& to, bool dontWait);
 
   std::size_t bytesSent_ = 0;
+  int receiveTimeoutMs_ = -1;  // ZMQ_RCVTIMEO as last set (-1: ZeroMQ's default, wait forever)
   std::string buffer_;
   std::map<std::string, std::uint64_t> lastSequence_;  // per sender
   std::chrono::steady_clock::time_point lastSend_ = std::chrono::steady_clock::now();
