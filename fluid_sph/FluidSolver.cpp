@@ -193,10 +193,13 @@ void FluidSolver::step(double dt) {
   }
   kickAndPack(0.5 * dt);     // v^{n+1/2} = v^n + dt/2 a^n (leapfrog)
   densityRateAndDrift(dt);   // Dρ/Dt (Eq. 41), XSPH (Eq. 53) at x^n, v^{n+1/2}; then
-                             // x += dt (v + δv_XSPH), ρ += dt Dρ/Dt (continuity density)
+                             // x += dt (v + δv_XSPH), ρ += dt Dρ/Dt (continuity density),
+                             // P = B((ρ/ρ0)^γ − 1) (Eq. 44, continuity density)
   findNeighbours();          // cell list at x^{n+1}; re-sorted in cell order every sort_interval
-  if (params_.density == "shepard") summationDensity();  // Eq. (43)
-  equationOfStateAndPack();  // P = B((ρ/ρ0)^γ − 1), Eq. (44)
+  if (params_.density == "shepard") {
+    summationDensity();        // Eq. (43)
+    equationOfStateAndPack();  // Eq. (44)
+  }
   boundaryPressure();        // walls: P extrapolated from the fluid (Adami 2012) or fixed P = 0
   forcePass(true, 0.5 * dt); // a: pressure (48), viscosity (50), anti-clump (51–52), gravity;
                              // then v^{n+1} = v^{n+1/2} + dt/2 a^{n+1}
@@ -267,6 +270,7 @@ void FluidSolver::findNeighbours() {
     }
     grid_.buildParallel(ps_.x, ps_.y, radius);
     updateStructureIndex();
+    packNeighbours();  // the pack for the force pass, in the new order
   }
   list_.build(grid_, ps_, radius, params_.boundaryPressure == "extrapolated");
 }
@@ -324,7 +328,9 @@ void FluidSolver::forcePass(bool kick, double halfDt) {
 // additions, in the same order, as one term at a time).
 // The drift rides along: once particle i has its sums it moves (its own arrays only; the
 // neighbours read the pack, which keeps x^n), so x, y and ρ are not streamed a second time.
-// The particle's own data comes from the pack too (the line it is gathered from anyway).
+// With continuity density the equation of state of ρ^{n+1} follows, and the particle's line of
+// the next pack (for the force pass) is written: the EOS + pack pass was 16 % of the simulated
+// cache misses (callgrind, 320k). The particle's own data comes from the pack too.
 template <class K>
 void FluidSolver::densityRatePassWith(const K& kernel, double dt) {
   if (xsph_.epsilon > 0)
@@ -336,9 +342,12 @@ void FluidSolver::densityRatePassWith(const K& kernel, double dt) {
 template <bool UseXsph, class K>
 void FluidSolver::densityRateLoop(const K& kernel, double dt) {
   const std::size_t n = ps_.size(), chunks = (n + kChunk - 1) / kChunk;
+  nextPack_.resize(n);
+  pOverRho2_.resize(n, 0.0);
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t ch = 0; ch < chunks; ++ch)
     densityRateRange<UseXsph>(kernel, dt, ch * kChunk, std::min(n, (ch + 1) * kChunk));
+  pack_.swap(nextPack_);  // the force pass reads the new state
 }
 
 template <bool UseXsph, class K>
@@ -349,13 +358,26 @@ SPHDEM_LOOP_CLONES void FluidSolver::densityRateRange(const K& kernel, double dt
   double *drho = ps_.drho.data(), *xsx = ps_.xsx.data(), *xsy = ps_.xsy.data();
   const bool continuity = params_.density == "continuity";
   const Xsph_Monaghan1989 xsph = xsph_;
+  const Eos_Tait eos = eos_;
   const NeighbourData* pk = pack_.data();
+  NeighbourData* next = nextPack_.data();
+  double *p = ps_.p.data(), *pr2 = pOverRho2_.data();
+  // Particle i's state at the end of the step: P (continuity density; boundaries keep theirs)
+  // and its line of the next pack (velocity and mass unchanged).
+  auto finish = [&](std::size_t i, bool fluid) SPHDEM_ALWAYS_INLINE {
+    if (continuity) {
+      if (fluid) p[i] = eos.pressure(rho[i]);
+      pr2[i] = p[i] / (rho[i] * rho[i]);
+    }
+    next[i] = {x[i], y[i], pk[i].vx, pk[i].vy, rho[i], pk[i].m, pr2[i], fluid ? 1.0 : 0.0};
+  };
   for (std::size_t i = lo; i < hi; ++i) {
     if (kind[i] != kFluid) {
       if (kind[i] == kStructure) {  // moving boundary: drifts with its given velocity
         x[i] += dt * pk[i].vx;
         y[i] += dt * pk[i].vy;
       }
+      finish(i, false);
       continue;
     }
     const NeighbourData& self = pk[i];
@@ -391,6 +413,7 @@ SPHDEM_LOOP_CLONES void FluidSolver::densityRateRange(const K& kernel, double dt
     x[i] += dt * (vxi + sx);
     y[i] += dt * (vyi + sy);
     if (continuity) rho[i] += dt * d;
+    finish(i, true);
   }
 }
 
@@ -691,7 +714,7 @@ std::size_t FluidSolver::memoryBytes() const {
     bytes += a->capacity() * sizeof(double);
   bytes += (ps_.id.capacity() + scratchInt_.capacity()) * sizeof(std::int64_t);
   bytes += (ps_.kind.capacity() + order_.capacity()) * sizeof(std::int32_t);
-  bytes += pack_.capacity() * sizeof(NeighbourData);
+  bytes += (pack_.capacity() + nextPack_.capacity()) * sizeof(NeighbourData);
   return bytes + grid_.memoryBytes() + list_.memoryBytes();
 }
 

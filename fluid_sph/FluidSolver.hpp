@@ -170,7 +170,7 @@ class FluidSolver {
     double x, y, vx, vy, rho, m, pOverRho2, fluid;  // fluid: 1 for a fluid particle, else 0
   };
   void packNeighbours();
-  std::vector<NeighbourData> pack_;
+  std::vector<NeighbourData> pack_, nextPack_;  // nextPack_: written by the density-rate pass
   std::vector<double> pOverRho2_, scratch_;
   std::vector<std::int64_t> scratchInt_;
   std::vector<std::int32_t> order_;
