@@ -1,7 +1,7 @@
 // FluidSolver::saveState / restoreState: every member that carries over from one step to the
 // next (common/checkpoint/StateArchive.hpp), so a restored solver continues bit for bit. The
 // neighbour list, cell grid and per-step scratch are rebuilt from positions by the next step
-// and are not saved; the parameters come from the case. Particles are saved in their current
+// and are not saved (the neighbour pack is rebuilt by restoreState); the parameters come from the case. Particles are saved in their current
 // (cell-sorted) order, which is part of the state: the sums run in that order. The neighbour
 // list is not saved: checkpoints are taken at coupling-window starts, where the next call is
 // setStructureParticles(), which marks the solver dirty_ so that step() rebuilds the list first
@@ -89,6 +89,7 @@ void FluidSolver::restoreState(const checkpoint::StateArchive& a) {
   std::vector<double> r;
   a.get("reaction.sum", r, 3);
   reactionSumX_ = r[0], reactionSumY_ = r[1], reactionSumDt_ = r[2];
+  packNeighbours();  // the next step's first pass updates the pack: make it the restored state's
 }
 
 }  // namespace sphdem::fluid

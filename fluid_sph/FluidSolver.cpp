@@ -232,23 +232,22 @@ double FluidSolver::stableTimeStep() const {
 
 // ---- phases -------------------------------------------------------------------------------
 
-// The opening half kick fused with the pack for the density-rate pass: both stream over every
-// particle, and the pack reads the kicked velocity (one pass over memory instead of two).
+// The opening half kick, also applied to the pack of the last force pass, which then holds
+// the state the density-rate pass reads (only v changed since; the pack is rebuilt whenever
+// anything else changes: a re-sort, the structure moved (dirty_), a restore). One pass over
+// v and a, instead of a kick pass and a full repack.
 void FluidSolver::kickAndPack(double halfDt) {
   const std::size_t n = ps_.size();
-  pack_.resize(n);
-  pOverRho2_.resize(n, 0.0);
+  if (pack_.size() != n) packNeighbours();
   ParticleSet& s = ps_;
-  const double* pr2 = pOverRho2_.data();
   NeighbourData* pk = pack_.data();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    const bool fluid = s.kind[i] == kFluid;
-    if (fluid) {
-      s.vx[i] += halfDt * s.ax[i];
-      s.vy[i] += halfDt * s.ay[i];
-    }
-    pk[i] = {s.x[i], s.y[i], s.vx[i], s.vy[i], s.rho[i], s.m[i], pr2[i], fluid ? 1.0 : 0.0};
+    if (s.kind[i] != kFluid) continue;
+    s.vx[i] += halfDt * s.ax[i];
+    s.vy[i] += halfDt * s.ay[i];
+    pk[i].vx = s.vx[i];
+    pk[i].vy = s.vy[i];
   }
 }
 
