@@ -11,7 +11,9 @@ one after the other, so
 
     wall = fluid compute + solid compute + coupling (messages, encode/decode, checks, relay)
 
-and the coupling part is what is left of the wall time once both computes are taken out. With
+and the coupling part is what is left of the wall time once both computes are taken out. The
+participants count compute as CPU time of their calling thread (proto/README.md §2), so time
+the machine gave to other programs lands in "coupling" too: read it from a quiet machine. With
 several run directories (e.g. before and after) it prints them side by side.
 """
 import argparse
