@@ -7,6 +7,8 @@
 #include <string>
 #include <type_traits>
 
+#include <omp.h>
+
 #include "common/Error.hpp"
 
 // SPHDEM_FLUID_CLONES (CMake option, on by default on x86-64): the neighbour loops are also
@@ -25,7 +27,7 @@ namespace {
 constexpr std::int32_t kFluid = static_cast<std::int32_t>(Kind::Fluid);
 constexpr std::int32_t kStructure = static_cast<std::int32_t>(Kind::Structure);
 // Neighbour loops: lists are evaluated kBlock neighbours at a time (gather, vectorised pair
-// terms, ordered sums); particles are dealt to threads kChunk at a time.
+// terms, ordered sums); each thread takes kChunk at a time of its range (forListRanges).
 constexpr std::size_t kBlock = 64;
 constexpr std::size_t kChunk = 256;
 
@@ -232,6 +234,36 @@ double FluidSolver::stableTimeStep() const {
 
 // ---- phases -------------------------------------------------------------------------------
 
+// Runs f(lo, hi) over the particles, kChunk at a time, and returns the max of its two results.
+// Each thread takes the contiguous range whose lists it built (the same number of listed
+// particles each). Measured (20k–1.3M, 2 threads, quiet machine): 7.2–7.7 M particle-steps/s
+// with chunks dealt dynamically, 10.4–11.8 with these ranges: interleaved chunks made both cores
+// pull the whole neighbour window (three cell rows of the pack) through their own caches.
+// Dynamic chunks remain the fallback when the lists were built for another thread count.
+template <class F>
+std::array<double, 2> FluidSolver::forListRanges(F&& f) {
+  const std::size_t n = ps_.size();
+  const auto& b = list_.threadBounds();
+  const int threads = omp_get_max_threads();
+  double maxA = 0, maxB = 0;
+  if (b.size() == static_cast<std::size_t>(threads) + 1 && b.back() == n) {
+#pragma omp parallel reduction(max : maxA, maxB)
+    for (int r = omp_get_thread_num(); r < threads; r += omp_get_num_threads())
+      for (std::size_t lo = b[r]; lo < b[r + 1]; lo += kChunk) {
+        const auto m = f(lo, std::min(b[r + 1], lo + kChunk));
+        maxA = std::max(maxA, m[0]), maxB = std::max(maxB, m[1]);
+      }
+  } else {
+    const std::size_t chunks = (n + kChunk - 1) / kChunk;
+#pragma omp parallel for schedule(dynamic, 1) reduction(max : maxA, maxB)
+    for (std::size_t ch = 0; ch < chunks; ++ch) {
+      const auto m = f(ch * kChunk, std::min(n, (ch + 1) * kChunk));
+      maxA = std::max(maxA, m[0]), maxB = std::max(maxB, m[1]);
+    }
+  }
+  return {maxA, maxB};
+}
+
 // The opening half kick, also applied to the pack of the last force pass, which then holds
 // the state the density-rate pass reads (only v changed since; the pack is rebuilt whenever
 // anything else changes: a re-sort, the structure moved (dirty_), a restore). One pass over
@@ -340,12 +372,13 @@ void FluidSolver::densityRatePassWith(const K& kernel, double dt) {
 
 template <bool UseXsph, class K>
 void FluidSolver::densityRateLoop(const K& kernel, double dt) {
-  const std::size_t n = ps_.size(), chunks = (n + kChunk - 1) / kChunk;
+  const std::size_t n = ps_.size();
   nextPack_.resize(n);
   pOverRho2_.resize(n, 0.0);
-#pragma omp parallel for schedule(dynamic, 1)
-  for (std::size_t ch = 0; ch < chunks; ++ch)
-    densityRateRange<UseXsph>(kernel, dt, ch * kChunk, std::min(n, (ch + 1) * kChunk));
+  forListRanges([&](std::size_t lo, std::size_t hi) {
+    densityRateRange<UseXsph>(kernel, dt, lo, hi);
+    return std::array<double, 2>{0.0, 0.0};
+  });
   pack_.swap(nextPack_);  // the force pass reads the new state
 }
 
@@ -501,21 +534,16 @@ void FluidSolver::forcePassWith(const K& kernel, bool kick, double halfDt) {
 // The pack is made by equationOfStateAndPack() or packNeighbours() (+ boundaryPressure()).
 template <bool UseArt, int Clump, class K>
 void FluidSolver::forceLoop(const K& kernel, bool kick, double halfDt) {
-  const std::size_t n = ps_.size(), chunks = (n + kChunk - 1) / kChunk;
+  const std::size_t n = ps_.size();
   if (!structureIndex_.empty()) {
     structFx_.resize(n);
     structFy_.resize(n);
     onFluidX_.assign(n, 0.0);
     onFluidY_.assign(n, 0.0);
   }
-  double maxA2 = 0, maxV2 = 0;
-#pragma omp parallel for schedule(dynamic, 1) reduction(max : maxA2, maxV2)
-  for (std::size_t ch = 0; ch < chunks; ++ch) {
-    const auto [a2, v2] = forceRange<UseArt, Clump>(kernel, kick, halfDt, ch * kChunk,
-                                                    std::min(n, (ch + 1) * kChunk));
-    maxA2 = std::max(maxA2, a2);
-    maxV2 = std::max(maxV2, v2);
-  }
+  const auto [maxA2, maxV2] = forListRanges([&](std::size_t lo, std::size_t hi) {
+    return forceRange<UseArt, Clump>(kernel, kick, halfDt, lo, hi);
+  });
   maxAccel_ = std::sqrt(maxA2);
   maxSpeed_ = std::sqrt(maxV2);
 }

@@ -136,6 +136,7 @@ class FluidSolver {
   /// Forces at the current state; with `kick`, also v += halfDt a (the closing half kick).
   void forcePass(bool kick = false, double halfDt = 0.0);
   void boundaryPressure();
+  template <class F> std::array<double, 2> forListRanges(F&& f);
   template <class K> void densityRatePassWith(const K& kernel, double dt);
   template <class K> void summationDensityWith(const K& kernel);
   template <class K> void forcePassWith(const K& kernel, bool kick, double halfDt);

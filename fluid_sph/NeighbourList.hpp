@@ -33,6 +33,9 @@ class NeighbourList {
   long long pairs() const { return pairs_; }
   /// The longest list at the last build.
   int maxCount() const { return maxCount_; }
+  /// Thread t built the lists of [threadBounds()[t], threadBounds()[t + 1]) (the same number of
+  /// listed particles each).
+  const std::vector<std::size_t>& threadBounds() const { return bounds_; }
   /// Bytes held by the lists and their build buffers (capacities).
   std::size_t memoryBytes() const;
 
