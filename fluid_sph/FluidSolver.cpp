@@ -37,6 +37,18 @@ constexpr std::size_t kChunk = 256;
 #define SPHDEM_ALWAYS_INLINE
 #endif
 
+// Four-lane shuffle of two vectors: GCC >= 12 and Clang have __builtin_shufflevector, older GCC
+// only __builtin_shuffle.
+#if defined(__has_builtin)
+#if __has_builtin(__builtin_shufflevector)
+#define SPHDEM_SHUFFLE4(a, b, i, j, k, l) __builtin_shufflevector(a, b, i, j, k, l)
+#endif
+#endif
+#if !defined(SPHDEM_SHUFFLE4)
+typedef long long SphdemV4i __attribute__((vector_size(32)));
+#define SPHDEM_SHUFFLE4(a, b, i, j, k, l) __builtin_shuffle(a, b, SphdemV4i{i, j, k, l})
+#endif
+
 // One block of neighbours, component by component (what the vectorised pair loops read).
 struct alignas(64) Gathered {
   double x[kBlock], y[kBlock], vx[kBlock], vy[kBlock];
@@ -50,7 +62,6 @@ template <class Pack>
 SPHDEM_ALWAYS_INLINE inline void gatherBlock(const Pack* pk, const std::int32_t* idx,
                                              std::size_t nb, Gathered& g) {
   typedef double v4d __attribute__((vector_size(32)));
-  typedef long long v4i __attribute__((vector_size(32)));
   static_assert(sizeof(Pack) == 64);
   std::size_t c = 0;
   for (; c + 4 <= nb; c += 4) {
@@ -65,14 +76,14 @@ SPHDEM_ALWAYS_INLINE inline void gatherBlock(const Pack* pk, const std::int32_t*
       __builtin_memcpy(&r1, line[1] + 4 * h, sizeof r1);
       __builtin_memcpy(&r2, line[2] + 4 * h, sizeof r2);
       __builtin_memcpy(&r3, line[3] + 4 * h, sizeof r3);
-      const v4d t0 = __builtin_shuffle(r0, r1, v4i{0, 4, 2, 6});  // a0 a1 d0 d1
-      const v4d t1 = __builtin_shuffle(r0, r1, v4i{1, 5, 3, 7});  // b0 b1 e0 e1
-      const v4d t2 = __builtin_shuffle(r2, r3, v4i{0, 4, 2, 6});
-      const v4d t3 = __builtin_shuffle(r2, r3, v4i{1, 5, 3, 7});
-      const v4d va = __builtin_shuffle(t0, t2, v4i{0, 1, 4, 5});
-      const v4d vb = __builtin_shuffle(t1, t3, v4i{0, 1, 4, 5});
-      const v4d vd = __builtin_shuffle(t0, t2, v4i{2, 3, 6, 7});
-      const v4d ve = __builtin_shuffle(t1, t3, v4i{2, 3, 6, 7});
+      const v4d t0 = SPHDEM_SHUFFLE4(r0, r1, 0, 4, 2, 6);  // a0 a1 d0 d1
+      const v4d t1 = SPHDEM_SHUFFLE4(r0, r1, 1, 5, 3, 7);  // b0 b1 e0 e1
+      const v4d t2 = SPHDEM_SHUFFLE4(r2, r3, 0, 4, 2, 6);
+      const v4d t3 = SPHDEM_SHUFFLE4(r2, r3, 1, 5, 3, 7);
+      const v4d va = SPHDEM_SHUFFLE4(t0, t2, 0, 1, 4, 5);
+      const v4d vb = SPHDEM_SHUFFLE4(t1, t3, 0, 1, 4, 5);
+      const v4d vd = SPHDEM_SHUFFLE4(t0, t2, 2, 3, 6, 7);
+      const v4d ve = SPHDEM_SHUFFLE4(t1, t3, 2, 3, 6, 7);
       __builtin_memcpy(a + c, &va, sizeof va);
       __builtin_memcpy(b + c, &vb, sizeof vb);
       __builtin_memcpy(d + c, &vd, sizeof vd);
