@@ -137,10 +137,26 @@ start() {  # start NAME COMMAND...
   pid_of[$name]=$!
   name_of[$!]=$name
 }
+# Still running: exists and is not a zombie (one that has exited but is not yet reaped).
+running() { kill -0 "$1" 2>/dev/null && [ "$(cut -d' ' -f3 "/proc/$1/stat" 2>/dev/null)" != Z ]; }
+declare -A signalled  # the ones this script killed (not a cause of the failure)
 stop_all() {
-  for n in "${!pid_of[@]}"; do kill "${pid_of[$n]}" 2>/dev/null; done
+  for n in "${!pid_of[@]}"; do running "${pid_of[$n]}" && kill "${pid_of[$n]}" 2>/dev/null && signalled[$n]=1; done
   sleep 1
-  for n in "${!pid_of[@]}"; do kill -9 "${pid_of[$n]}" 2>/dev/null; done
+  for n in "${!pid_of[@]}"; do running "${pid_of[$n]}" && kill -9 "${pid_of[$n]}" 2>/dev/null && signalled[$n]=1; done
+}
+# A failure seen (name, exit status). The first is named, except that a process killed by a
+# signal not of ours is the cause, and the survivor that noticed it first (the coupler sees a
+# dead peer within milliseconds) may have been reaped before it.
+note_failure() {
+  local n=$1 rc=$2
+  [ "$rc" -ne 0 ] || return 0
+  if [ -z "$failed" ]; then
+    failed=$n; status=$rc
+    stop_after_grace
+  elif [ "$rc" -gt 128 ] && [ "$status" -le 128 ] && [ -z "${signalled[$n]:-}" ]; then
+    failed=$n; status=$rc
+  fi
 }
 trap 'echo "run_coupled: interrupted, stopping all" >&2; stop_all; exit 130' INT TERM
 # After a failure the others stop by themselves (deadlines, Stop): give them the time, then
@@ -149,13 +165,13 @@ stop_after_grace() {
   local grace=${SPHDEM_STOP_GRACE:-10} waited=0
   while [ "$waited" -lt $((grace * 10)) ]; do
     local alive=0
-    for n in "${!pid_of[@]}"; do kill -0 "${pid_of[$n]}" 2>/dev/null && alive=1; done
+    for n in "${!pid_of[@]}"; do running "${pid_of[$n]}" && alive=1; done
     [ $alive -eq 0 ] && return
     sleep 0.1
     waited=$((waited + 1))
   done
   for n in "${!pid_of[@]}"; do
-    kill -0 "${pid_of[$n]}" 2>/dev/null &&
+    running "${pid_of[$n]}" &&
       echo "run_coupled: the $n did not stop within ${grace} s of the failure; killing it" >&2
   done
   stop_all
@@ -219,17 +235,14 @@ while [ $remaining -gt 0 ]; do
       rc=$?
       unset "pid_of[$n]"
       remaining=$((remaining - 1))
-      if [ $rc -ne 0 ] && [ -z "$failed" ]; then failed=$n; status=$rc; stop_after_grace; fi
+      note_failure "$n" "$rc"
     done
     continue
   fi
   remaining=$((remaining - 1))
   name=${name_of[$done_pid]}
   unset "pid_of[$name]"
-  if [ $rc -ne 0 ] && [ -z "$failed" ]; then
-    failed=$name; status=$rc
-    stop_after_grace
-  fi
+  note_failure "$name" "$rc"
 done
 kill $tail_pid 2>/dev/null; wait $tail_pid 2>/dev/null
 wall=$(awk -v a="$t0" -v b="$(date +%s%N)" 'BEGIN{printf "%.1f", (b-a)/1e9}')
