@@ -76,7 +76,6 @@ class Channel {
 
   std::size_t bytesSent_ = 0;
   int receiveTimeoutMs_ = -1;  // ZMQ_RCVTIMEO as last set (-1: ZeroMQ's default, wait forever)
-  std::string buffer_;
   std::map<std::string, std::uint64_t> lastSequence_;  // per sender
   std::chrono::steady_clock::time_point lastSend_ = std::chrono::steady_clock::now();
 };

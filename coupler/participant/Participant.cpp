@@ -50,7 +50,7 @@ void Participant::expectPhase(Phase p, const char* call) const {
 
 void Participant::receiveInto(void* out, int expectedBody, const char* what, double timeoutSeconds) {
   auto* envelope = static_cast<v1::Envelope*>(out);
-  sinceLast_.computeSeconds += threadCpuSeconds() - lastMark_;
+  countCompute();
   auto waitStart = Clock::now();
   const auto timeout =
       std::chrono::milliseconds(static_cast<long long>(std::llround(timeoutSeconds * 1000.0)));
@@ -90,6 +90,12 @@ void Participant::receiveInto(void* out, int expectedBody, const char* what, dou
   }
   sinceLast_.waitSeconds += secondsSince(waitStart);
   lastMark_ = threadCpuSeconds();
+}
+
+void Participant::countCompute() {
+  const double cpu = threadCpuSeconds();  // one clock read (a system call, not vDSO)
+  sinceLast_.computeSeconds += cpu - lastMark_;
+  lastMark_ = cpu;
 }
 
 void Participant::noteExchange() {
@@ -170,9 +176,7 @@ void Participant::writeState(const InterfaceState& state) {
   m->set_window(window_);
   m->set_time(time());
   validate(view(*m), std::string("local solid (") + options_.name + ")");  // what is sent
-  const double cpu = threadCpuSeconds();  // one clock read (a system call) for both
-  sinceLast_.computeSeconds += cpu - lastMark_;
-  lastMark_ = cpu;
+  countCompute();
   m->set_compute_s(sinceLast_.computeSeconds);
   m->set_wait_s(sinceLast_.waitSeconds);
   channel_->send(e);
@@ -225,9 +229,7 @@ void Participant::writeForces(const InterfaceForces& forces) {
   m->set_window(window_);
   m->set_time(startTime_ + static_cast<double>(window_) * windowSize_);
   validate(view(*m), stateIds_, std::string("local fluid (") + options_.name + ")");
-  const double cpu = threadCpuSeconds();  // one clock read (a system call) for both
-  sinceLast_.computeSeconds += cpu - lastMark_;
-  lastMark_ = cpu;
+  countCompute();
   m->set_compute_s(sinceLast_.computeSeconds);
   m->set_wait_s(sinceLast_.waitSeconds);
   channel_->send(e);

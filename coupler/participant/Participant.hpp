@@ -115,6 +115,8 @@ class Participant {
   /// Receives the next message for us (heartbeats extend the deadline; Stop/Error throw).
   void receiveInto(void* envelope, int expectedBody, const char* what, double timeoutSeconds);
   void windowDone();
+  /// Adds the calling thread's CPU time since the last mark to the compute time; marks now.
+  void countCompute();
   void noteExchange();
   void expectNoCheckpointDue(const char* call) const;
   std::string checkpointFile(std::uint64_t window) const;
