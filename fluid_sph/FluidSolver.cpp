@@ -204,18 +204,50 @@ void FluidSolver::step(double dt) {
     forcePass();
     dirty_ = false;
   }
-  kickAndPack(0.5 * dt);     // v^{n+1/2} = v^n + dt/2 a^n (leapfrog)
-  densityRateAndDrift(dt);   // Dρ/Dt (Eq. 41), XSPH (Eq. 53) at x^n, v^{n+1/2}; then
-                             // x += dt (v + δv_XSPH), ρ += dt Dρ/Dt (continuity density),
-                             // P = B((ρ/ρ0)^γ − 1) (Eq. 44, continuity density)
-  findNeighbours();          // cell list at x^{n+1}; re-sorted in cell order every sort_interval
-  if (params_.density == "shepard") {
-    summationDensity();        // Eq. (43)
-    equationOfStateAndPack();  // Eq. (44)
+  const std::size_t n = ps_.size();
+  const bool sortStep = params_.sortInterval > 0 && steps_ % params_.sortInterval == 0;
+  const auto& bounds = list_.threadBounds();
+  if (params_.density == "continuity" && !sortStep && pack_.size() == n && !bounds.empty() &&
+      bounds.back() == n) {
+    // The same passes in one parallel region (none on one thread), with barriers only where a
+    // pass reads what another thread wrote. Profile (20k, 2 threads, passive waits): the step
+    // had 7 regions and 16 fork/join/barrier points, each a futex round trip (~33 futex calls
+    // per step, ~7 % of the samples in the kernel's wake-up path); now 6.
+    const bool extrapolated = params_.boundaryPressure == "extrapolated";
+    nextPack_.resize(n);
+    pOverRho2_.resize(n, 0.0);
+    list_.prepare(ps_, extrapolated, omp_get_max_threads());
+    sizeForces();
+    const double radius = asKernel(kernel_).support();
+    const std::size_t ranges = list_.threadBounds().size() - 1;
+    parallelRegion([&] {
+      kickAndPackPass(0.5 * dt);  // v^{n+1/2} = v^n + dt/2 a^n (leapfrog); barrier
+      densityRatePass(dt);        // Dρ/Dt (Eq. 41), XSPH (Eq. 53) at x^n, v^{n+1/2}; then
+                                  // x += dt (v + δv_XSPH), ρ += dt Dρ/Dt, P (Eq. 44); barrier
+      list_.bin(ps_, radius);     // cell grid at x^{n+1}; barrier
+      list_.buildLists();         // no barrier: a thread's force range is the range it listed
+      if (extrapolated || static_cast<std::size_t>(omp_get_num_threads()) != ranges) {
+#pragma omp barrier
+      }
+      if (extrapolated) boundaryPressurePass();  // Adami 2012; barrier
+      forcesPass(true, 0.5 * dt);  // a (48, 50, 51–52), gravity; v^{n+1} = v^{n+1/2} + dt/2 a
+    });
+    list_.finish();
+    reduceForceMax();
+  } else {
+    kickAndPack(0.5 * dt);     // v^{n+1/2} = v^n + dt/2 a^n (leapfrog)
+    densityRateAndDrift(dt);   // Dρ/Dt (Eq. 41), XSPH (Eq. 53) at x^n, v^{n+1/2}; then
+                               // x += dt (v + δv_XSPH), ρ += dt Dρ/Dt (continuity density),
+                               // P = B((ρ/ρ0)^γ − 1) (Eq. 44, continuity density)
+    findNeighbours();          // cell list at x^{n+1}; re-sorted in cell order every sort_interval
+    if (params_.density == "shepard") {
+      summationDensity();        // Eq. (43)
+      equationOfStateAndPack();  // Eq. (44)
+    }
+    boundaryPressure();        // walls: P extrapolated from the fluid (Adami 2012) or fixed P = 0
+    forcePass(true, 0.5 * dt); // a: pressure (48), viscosity (50), anti-clump (51–52), gravity;
+                               // then v^{n+1} = v^{n+1/2} + dt/2 a^{n+1}
   }
-  boundaryPressure();        // walls: P extrapolated from the fluid (Adami 2012) or fixed P = 0
-  forcePass(true, 0.5 * dt); // a: pressure (48), viscosity (50), anti-clump (51–52), gravity;
-                             // then v^{n+1} = v^{n+1/2} + dt/2 a^{n+1}
   for (std::size_t k = 0; k < structureIndex_.size(); ++k) {  // window sums of the reactions
     structSumX_[k] += structFx_[structureIndex_[k]] * dt;
     structSumY_[k] += structFy_[structureIndex_[k]] * dt;
@@ -245,28 +277,43 @@ double FluidSolver::stableTimeStep() const {
 
 // ---- phases -------------------------------------------------------------------------------
 
-// Runs f(lo, hi) over the particles, kChunk at a time, and returns the max of its two results.
-// Each thread takes the contiguous range whose lists it built (the same number of listed
-// particles each). Measured (20k–1.3M, 2 threads, quiet machine): 7.2–7.7 M particle-steps/s
-// with chunks dealt dynamically, 10.4–11.8 with these ranges: interleaved chunks made both cores
-// pull the whole neighbour window (three cell rows of the pack) through their own caches.
-// Dynamic chunks remain the fallback when the lists were built for another thread count.
+// One thread: no parallel region at all (as solid_dem's step): a team of one still ends each
+// region and barrier with a futex round trip. The passes are orphaned worksharing constructs,
+// so they run the same either way.
+template <class F>
+void FluidSolver::parallelRegion(F&& f) {
+  if (omp_get_max_threads() > 1) {
+#pragma omp parallel
+    f();
+  } else {
+    f();
+  }
+}
+
+// Orphaned (every thread of a region, or one outside any): runs f(lo, hi) over the particles,
+// kChunk at a time, and returns the max of its two results over what this thread ran; no
+// barrier at the end. Range r of the lists goes to thread r (schedule(static, 1)): the range
+// whose lists that thread built (the same number of listed particles each). Measured (20k–1.3M,
+// 2 threads, quiet machine): 7.2–7.7 M particle-steps/s with chunks dealt dynamically,
+// 10.4–11.8 with these ranges: interleaved chunks made both cores pull the whole neighbour
+// window (three cell rows of the pack) through their own caches. Dynamic chunks remain the
+// fallback when the lists were built for another particle count.
 template <class F>
 std::array<double, 2> FluidSolver::forListRanges(F&& f) {
   const std::size_t n = ps_.size();
   const auto& b = list_.threadBounds();
-  const int threads = omp_get_max_threads();
   double maxA = 0, maxB = 0;
-  if (b.size() == static_cast<std::size_t>(threads) + 1 && b.back() == n) {
-#pragma omp parallel reduction(max : maxA, maxB)
-    for (int r = omp_get_thread_num(); r < threads; r += omp_get_num_threads())
+  if (!b.empty() && b.back() == n) {
+    const int ranges = static_cast<int>(b.size()) - 1;
+#pragma omp for schedule(static, 1) nowait
+    for (int r = 0; r < ranges; ++r)
       for (std::size_t lo = b[r]; lo < b[r + 1]; lo += kChunk) {
         const auto m = f(lo, std::min(b[r + 1], lo + kChunk));
         maxA = std::max(maxA, m[0]), maxB = std::max(maxB, m[1]);
       }
   } else {
     const std::size_t chunks = (n + kChunk - 1) / kChunk;
-#pragma omp parallel for schedule(dynamic, 1) reduction(max : maxA, maxB)
+#pragma omp for schedule(dynamic, 1) nowait
     for (std::size_t ch = 0; ch < chunks; ++ch) {
       const auto m = f(ch * kChunk, std::min(n, (ch + 1) * kChunk));
       maxA = std::max(maxA, m[0]), maxB = std::max(maxB, m[1]);
@@ -280,11 +327,16 @@ std::array<double, 2> FluidSolver::forListRanges(F&& f) {
 // anything else changes: a re-sort, the structure moved (dirty_), a restore). One pass over
 // v and a, instead of a kick pass and a full repack.
 void FluidSolver::kickAndPack(double halfDt) {
+  if (pack_.size() != ps_.size()) packNeighbours();
+  parallelRegion([&] { kickAndPackPass(halfDt); });
+}
+
+// Orphaned; ends with a barrier (the density-rate pass reads the neighbours' kicked v).
+void FluidSolver::kickAndPackPass(double halfDt) {
   const std::size_t n = ps_.size();
-  if (pack_.size() != n) packNeighbours();
   ParticleSet& s = ps_;
   NeighbourData* pk = pack_.data();
-#pragma omp parallel for schedule(static)
+#pragma omp for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     if (s.kind[i] != kFluid) continue;
     s.vx[i] += halfDt * s.ax[i];
@@ -296,9 +348,12 @@ void FluidSolver::kickAndPack(double halfDt) {
 
 void FluidSolver::findNeighbours() {
   const double radius = asKernel(kernel_).support();
-  grid_.buildParallel(ps_.x, ps_.y, radius);
+  const bool wallLists = params_.boundaryPressure == "extrapolated";
+  const int threads = omp_get_max_threads();
+  list_.prepare(ps_, wallLists, threads);
   if (params_.sortInterval > 0 && steps_ % params_.sortInterval == 0) {
-    auto order = grid_.cellOrder();
+    parallelRegion([&] { list_.bin(ps_, radius); });
+    auto order = list_.cellOrder();
     order_.assign(order.begin(), order.end());
     ps_.permute(order_, scratch_, scratchInt_);
     // P/ρ² too: the step that starts after the structure moved (dirty_) sorts here and then
@@ -310,21 +365,36 @@ void FluidSolver::findNeighbours() {
       for (std::size_t k = 0; k < a->size(); ++k) scratch_[k] = (*a)[order_[k]];
       a->swap(scratch_);
     }
-    grid_.buildParallel(ps_.x, ps_.y, radius);
     updateStructureIndex();
-    packNeighbours();  // the pack for the force pass, in the new order
+    list_.prepare(ps_, wallLists, threads);  // the kinds moved
+    pack_.resize(ps_.size());
+    parallelRegion([&] {
+      packNeighboursPass();  // the pack for the force pass, in the new order
+      list_.bin(ps_, radius);
+      list_.buildLists();
+    });
+  } else {
+    parallelRegion([&] {
+      list_.bin(ps_, radius);
+      list_.buildLists();
+    });
   }
-  list_.build(grid_, ps_, radius, params_.boundaryPressure == "extrapolated");
+  list_.finish();
 }
 
 void FluidSolver::packNeighbours() {
+  pack_.resize(ps_.size());
+  pOverRho2_.resize(ps_.size(), 0.0);
+  parallelRegion([&] { packNeighboursPass(); });
+}
+
+// Orphaned, no barrier at the end; pack_ and pOverRho2_ sized for the particles.
+void FluidSolver::packNeighboursPass() {
   const std::size_t n = ps_.size();
-  pack_.resize(n);
-  pOverRho2_.resize(n, 0.0);
   const ParticleSet& s = ps_;
   const double* pr2 = pOverRho2_.data();
   NeighbourData* pk = pack_.data();
-#pragma omp parallel for schedule(static)
+#pragma omp for schedule(static) nowait
   for (std::size_t i = 0; i < n; ++i)
     pk[i] = {s.x[i], s.y[i], s.vx[i], s.vy[i], s.rho[i], s.m[i], pr2[i],
              s.kind[i] == kFluid ? 1.0 : 0.0};
@@ -340,27 +410,61 @@ void FluidSolver::equationOfStateAndPack() {
   const Eos_Tait eos = eos_;
   double* pr2 = pOverRho2_.data();
   NeighbourData* pk = pack_.data();
-#pragma omp parallel for schedule(static)
+  parallelRegion([&] {
+#pragma omp for schedule(static) nowait
   for (std::size_t i = 0; i < n; ++i) {
     const bool fluid = s.kind[i] == kFluid;
     if (fluid) s.p[i] = eos.pressure(s.rho[i]);  // boundaries keep P = 0
     pr2[i] = s.p[i] / (s.rho[i] * s.rho[i]);
     pk[i] = {s.x[i], s.y[i], s.vx[i], s.vy[i], s.rho[i], s.m[i], pr2[i], fluid ? 1.0 : 0.0};
   }
+  });
 }
 
 void FluidSolver::densityRateAndDrift(double dt) {
+  nextPack_.resize(ps_.size());
+  pOverRho2_.resize(ps_.size(), 0.0);
+  parallelRegion([&] { densityRatePass(dt); });
+}
+// Orphaned; nextPack_ and pOverRho2_ sized; ends with a barrier (then the swap).
+void FluidSolver::densityRatePass(double dt) {
   std::visit([this, dt](const auto& k) { densityRatePassWith(k, dt); }, kernel_);
 }
 void FluidSolver::summationDensity() {
-  std::visit([this](const auto& k) { summationDensityWith(k); }, kernel_);
+  parallelRegion([&] { std::visit([this](const auto& k) { summationDensityWith(k); }, kernel_); });
 }
 void FluidSolver::boundaryPressure() {
-  if (params_.boundaryPressure == "extrapolated")
-    std::visit([this](const auto& k) { boundaryPressureWith(k); }, kernel_);
+  if (params_.boundaryPressure == "extrapolated") parallelRegion([&] { boundaryPressurePass(); });
+}
+// Orphaned, after a barrier behind the lists; ends with a barrier.
+void FluidSolver::boundaryPressurePass() {
+  std::visit([this](const auto& k) { boundaryPressureWith(k); }, kernel_);
 }
 void FluidSolver::forcePass(bool kick, double halfDt) {
+  sizeForces();
+  parallelRegion([&] { forcesPass(kick, halfDt); });
+  reduceForceMax();
+}
+// Serial: the buffers the force pass writes, and the per-thread maxima.
+void FluidSolver::sizeForces() {
+  const std::size_t n = ps_.size();
+  if (!structureIndex_.empty()) {
+    structFx_.resize(n);
+    structFy_.resize(n);
+    onFluidX_.assign(n, 0.0);
+    onFluidY_.assign(n, 0.0);
+  }
+  threadMax_.assign(static_cast<std::size_t>(omp_get_max_threads()), {0.0, 0.0});
+}
+// Orphaned, no barrier at the end; reduceForceMax() after the region.
+void FluidSolver::forcesPass(bool kick, double halfDt) {
   std::visit([this, kick, halfDt](const auto& k) { forcePassWith(k, kick, halfDt); }, kernel_);
+}
+void FluidSolver::reduceForceMax() {
+  double maxA2 = 0, maxV2 = 0;
+  for (const auto& m : threadMax_) maxA2 = std::max(maxA2, m[0]), maxV2 = std::max(maxV2, m[1]);
+  maxAccel_ = std::sqrt(maxA2);
+  maxSpeed_ = std::sqrt(maxV2);
 }
 
 // Eq. (41): Dρ_i/Dt = Σ_j m_j v_ij · ∇_i W_ij over every neighbour (walls have v = 0), and
@@ -383,14 +487,13 @@ void FluidSolver::densityRatePassWith(const K& kernel, double dt) {
 
 template <bool UseXsph, class K>
 void FluidSolver::densityRateLoop(const K& kernel, double dt) {
-  const std::size_t n = ps_.size();
-  nextPack_.resize(n);
-  pOverRho2_.resize(n, 0.0);
   forListRanges([&](std::size_t lo, std::size_t hi) {
     densityRateRange<UseXsph>(kernel, dt, lo, hi);
     return std::array<double, 2>{0.0, 0.0};
   });
-  pack_.swap(nextPack_);  // the force pass reads the new state
+#pragma omp barrier
+#pragma omp single nowait
+  pack_.swap(nextPack_);  // the force pass reads the new state (after a barrier)
 }
 
 template <bool UseXsph, class K>
@@ -469,7 +572,7 @@ void FluidSolver::summationDensityWith(const K& kernel) {
   const std::int32_t* kind = ps_.kind.data();
   double* out = ps_.drho.data();  // scratch: Dρ/Dt is not used with summation density
   const double w0 = kernel.w(0.0);
-#pragma omp parallel for schedule(static)
+#pragma omp for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     if (kind[i] != kFluid) continue;
     double num = m[i] * w0, den = m[i] / rho[i] * w0;
@@ -481,6 +584,7 @@ void FluidSolver::summationDensityWith(const K& kernel) {
     }
     out[i] = num / den;
   }
+#pragma omp for schedule(static)
   for (std::size_t i = 0; i < n; ++i)
     if (kind[i] == kFluid) ps_.rho[i] = out[i];
 }
@@ -498,7 +602,7 @@ void FluidSolver::boundaryPressureWith(const K& kernel) {
   const Eos_Tait eos = eos_;
   const double rho0 = params_.referenceDensity;
   NeighbourData* pk = pack_.data();
-#pragma omp parallel for schedule(static)
+#pragma omp for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     if (kind[i] == kFluid) continue;
     double num = 0, den = 0;
@@ -545,18 +649,10 @@ void FluidSolver::forcePassWith(const K& kernel, bool kick, double halfDt) {
 // The pack is made by equationOfStateAndPack() or packNeighbours() (+ boundaryPressure()).
 template <bool UseArt, int Clump, class K>
 void FluidSolver::forceLoop(const K& kernel, bool kick, double halfDt) {
-  const std::size_t n = ps_.size();
-  if (!structureIndex_.empty()) {
-    structFx_.resize(n);
-    structFy_.resize(n);
-    onFluidX_.assign(n, 0.0);
-    onFluidY_.assign(n, 0.0);
-  }
-  const auto [maxA2, maxV2] = forListRanges([&](std::size_t lo, std::size_t hi) {
-    return forceRange<UseArt, Clump>(kernel, kick, halfDt, lo, hi);
-  });
-  maxAccel_ = std::sqrt(maxA2);
-  maxSpeed_ = std::sqrt(maxV2);
+  threadMax_[static_cast<std::size_t>(omp_get_thread_num())] =
+      forListRanges([&](std::size_t lo, std::size_t hi) {
+        return forceRange<UseArt, Clump>(kernel, kick, halfDt, lo, hi);
+      });
 }
 
 // With `kick`, the closing half kick of a fluid particle follows its force (its own velocity
@@ -753,7 +849,7 @@ std::size_t FluidSolver::memoryBytes() const {
   bytes += (ps_.id.capacity() + scratchInt_.capacity()) * sizeof(std::int64_t);
   bytes += (ps_.kind.capacity() + order_.capacity()) * sizeof(std::int32_t);
   bytes += (pack_.capacity() + nextPack_.capacity()) * sizeof(NeighbourData);
-  return bytes + grid_.memoryBytes() + list_.memoryBytes();
+  return bytes + list_.memoryBytes();
 }
 
 double FluidSolver::maxDensityFluctuation() const {

@@ -34,7 +34,6 @@
 #include <string>
 #include <vector>
 
-#include "common/neighbours/CellGrid.hpp"
 #include "fluid_sph/AntiClump_Monaghan2000.hpp"
 #include "fluid_sph/Eos_Tait.hpp"
 #include "fluid_sph/FluidParams.hpp"
@@ -128,6 +127,9 @@ class FluidSolver {
   double autoMassFactor() const;
   // The step's passes over memory; kicks, drift and the equation of state ride along in the
   // passes that read the same particles anyway (fluid_sph/README.md, Performance).
+  // Each is a parallel region of its own (none on one thread); step() runs the usual step's
+  // passes in one region instead, through their orphaned *Pass parts (the buffers sized
+  // before the region by the serial parts).
   void kickAndPack(double halfDt);
   void findNeighbours();
   void summationDensity();
@@ -136,6 +138,13 @@ class FluidSolver {
   /// Forces at the current state; with `kick`, also v += halfDt a (the closing half kick).
   void forcePass(bool kick = false, double halfDt = 0.0);
   void boundaryPressure();
+  template <class F> void parallelRegion(F&& f);
+  void kickAndPackPass(double halfDt);
+  void densityRatePass(double dt);
+  void boundaryPressurePass();
+  void sizeForces();
+  void forcesPass(bool kick, double halfDt);
+  void reduceForceMax();
   template <class F> std::array<double, 2> forListRanges(F&& f);
   template <class K> void densityRatePassWith(const K& kernel, double dt);
   template <class K> void summationDensityWith(const K& kernel);
@@ -162,8 +171,7 @@ class FluidSolver {
   AntiClump_Monaghan2000 antiClump_;
   Xsph_Monaghan1989 xsph_;
   ParticleSet ps_;
-  neighbours::CellGrid grid_;
-  NeighbourList list_;
+  NeighbourList list_;  // and its cell grid
   // What the neighbour loops read of a particle (its own data and its neighbours'), packed into
   // one cache line, refreshed before each loop (kickAndPack, equationOfStateAndPack, or
   // packNeighbours): one line per neighbour instead of one per array.
@@ -171,6 +179,7 @@ class FluidSolver {
     double x, y, vx, vy, rho, m, pOverRho2, fluid;  // fluid: 1 for a fluid particle, else 0
   };
   void packNeighbours();
+  void packNeighboursPass();
   std::vector<NeighbourData> pack_, nextPack_;  // nextPack_: written by the density-rate pass
   std::vector<double> pOverRho2_, scratch_;
   std::vector<std::int64_t> scratchInt_;
@@ -178,6 +187,7 @@ class FluidSolver {
   double wallMass_ = 0;
   double time_ = 0;
   long long steps_ = 0;
+  std::vector<std::array<double, 2>> threadMax_;  // per thread: max |a|², |v|² of its forces
   double maxAccel_ = 0;
   double maxSpeed_ = 0;
   std::array<double, 4> domain_{};  // xmin, xmax, ymin, ymax

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <climits>
 
 // SPHDEM_FLUID_CLONES: see FluidSolver.cpp.
 #if defined(SPHDEM_FLUID_CLONES)
@@ -118,7 +119,7 @@ SPHDEM_LIST_CLONES NeighbourList::Totals NeighbourList::buildRange(const Inputs&
       continue;
     }
     std::int32_t rb[3], re[3];
-    const int ranges = in.grid->candidateRanges(i, rb, re);
+    const int ranges = candidateRanges(i, rb, re);
     std::size_t candidates = 0;
     for (int r = 0; r < ranges; ++r) candidates += static_cast<std::size_t>(re[r] - rb[r]);
     if (used + candidates + kPad > seg.size())  // grows during the first steps only
@@ -193,27 +194,63 @@ SPHDEM_INLINE inline std::size_t NeighbourList::listRun(const Inputs& in, std::s
   return c;
 }
 
-void NeighbourList::build(const neighbours::CellGrid& grid, const ParticleSet& ps,
-                          double radius, bool wallLists) {
+int NeighbourList::candidateRanges(std::size_t i, std::int32_t (&b)[3],
+                                   std::int32_t (&e)[3]) const {
+  const int c = cellOf_[i];
+  const int cx = c % nx_, cy = c / nx_;
+  const int xlo = std::max(cx - 1, 0), xhi = std::min(cx + 1, nx_ - 1);
+  int r = 0;
+  for (int yy = std::max(cy - 1, 0); yy <= std::min(cy + 1, ny_ - 1); ++yy, ++r) {
+    b[r] = cellStart_[static_cast<std::size_t>(yy * nx_ + xlo)];
+    e[r] = cellStart_[static_cast<std::size_t>(yy * nx_ + xhi) + 1];
+  }
+  return r;
+}
+
+void NeighbourList::build(const ParticleSet& ps, double radius, bool wallLists) {
+  prepare(ps, wallLists, omp_get_max_threads());
+  if (omp_get_max_threads() > 1) {
+#pragma omp parallel
+    {
+      bin(ps, radius);
+      buildLists();
+    }
+  } else {  // no region: a team of one still pays a futex round trip per barrier
+    bin(ps, radius);
+    buildLists();
+  }
+  finish();
+}
+
+void NeighbourList::prepare(const ParticleSet& ps, bool wallLists, int threads) {
   const std::size_t n = ps.size();
-  const double r2max = radius * radius;
   const std::int32_t* kind = ps.kind.data();
-  const auto order = grid.cellOrder();
+  n_ = n;
+  kind_ = kind;
+  wallLists_ = wallLists;
+  threads_ = threads;
   counts_.resize(n);
   begin_.resize(n);
   xs_.resize(n);
   ys_.resize(n);
   fluidS_.resize(n);
   rank_.resize(n);
+  cellOf_.resize(n);
+  sorted_.resize(n);
+  const auto nt = static_cast<std::size_t>(threads);
+  box_.resize(nt);
+  binCount_.resize(nt);
+  binCursor_.resize(nt);
+  binFirst_.resize(nt);
+  totals_.assign(nt, Totals{});
   auto listed = [&](std::size_t i) {
     return kind[i] == kFluid || (wallLists || kind[i] != kBoundary);
   };
   // Contiguous ranges of particles per thread, each with the same number of listed particles
   // (the walls, listed or not, are bunched in cell order and would unbalance a plain split).
-  const int threads = omp_get_max_threads();
   long long total = 0;
   for (std::size_t i = 0; i < n; ++i) total += listed(i) ? 1 : 0;
-  bounds_.assign(static_cast<std::size_t>(threads) + 1, n);
+  bounds_.assign(nt + 1, n);
   bounds_[0] = 0;
   {
     long long seen = 0;
@@ -223,37 +260,119 @@ void NeighbourList::build(const neighbours::CellGrid& grid, const ParticleSet& p
       seen += listed(i) ? 1 : 0;
     }
   }
-  if (segments_.size() < static_cast<std::size_t>(threads)) segments_.resize(threads);
+  if (segments_.size() < nt) segments_.resize(nt);
+}
 
+// The stable counting sort of neighbours::CellGrid::buildParallel (each thread bins a
+// contiguous range into its own counts over the cells its points touch; within a cell thread
+// t's points follow thread t-1's), with the copies in cell order written by the scatter
+// itself (one pass less). Same cells, same order for any team.
+void NeighbourList::bin(const ParticleSet& ps, double radius) {
+  const std::size_t n = n_;
+  if (n == 0) return;
+  const auto t = static_cast<std::size_t>(omp_get_thread_num());
+  const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+  const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
   const double* x = ps.x.data();
   const double* y = ps.y.data();
-  const std::int32_t* sorted = order.data();
+  const std::int32_t* kind = ps.kind.data();
+  {
+    double xmin = x[lo < hi ? lo : 0], xmax = xmin, ymin = y[lo < hi ? lo : 0], ymax = ymin;
+    for (std::size_t i = lo; i < hi; ++i) {
+      xmin = std::min(xmin, x[i]), xmax = std::max(xmax, x[i]);
+      ymin = std::min(ymin, y[i]), ymax = std::max(ymax, y[i]);
+    }
+    box_[t] = {xmin, xmax, ymin, ymax};
+  }
+#pragma omp barrier
+  double xmin = box_[0][0], xmax = box_[0][1], ymin = box_[0][2], ymax = box_[0][3];
+  for (std::size_t u = 1; u < nt; ++u) {
+    xmin = std::min(xmin, box_[u][0]), xmax = std::max(xmax, box_[u][1]);
+    ymin = std::min(ymin, box_[u][2]), ymax = std::max(ymax, box_[u][3]);
+  }
+  // cellIndex() of these, before the single below publishes them.
+  const double x0 = xmin, y0 = ymin;
+  const int nx = static_cast<int>((xmax - x0) / radius) + 1;
+  const int ny = static_cast<int>((ymax - y0) / radius) + 1;
+  auto cellOf = [&](double px, double py) {
+    const int cx = std::clamp(static_cast<int>((px - x0) / radius), 0, nx - 1);
+    const int cy = std::clamp(static_cast<int>((py - y0) / radius), 0, ny - 1);
+    return cy * nx + cx;
+  };
+  int cmin = INT_MAX, cmax = -1;
+  for (std::size_t i = lo; i < hi; ++i) {
+    const int c = cellOf(x[i], y[i]);
+    cellOf_[i] = c;
+    cmin = std::min(cmin, c), cmax = std::max(cmax, c);
+  }
+  if (cmax < 0) cmin = 0;
+  std::vector<std::int32_t>& count = binCount_[t];
+  count.assign(static_cast<std::size_t>(cmax - cmin + 1), 0);
+  for (std::size_t i = lo; i < hi; ++i) ++count[static_cast<std::size_t>(cellOf_[i] - cmin)];
+  binFirst_[t] = cmin;
+#pragma omp barrier
+#pragma omp single
+  {
+    x0_ = x0, y0_ = y0, cellSize_ = radius, nx_ = nx, ny_ = ny;
+    r2max_ = radius * radius;
+    const std::size_t cells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+    cellStart_.assign(cells + 1, 0);
+    for (std::size_t u = 0; u < nt; ++u)
+      for (std::size_t k = 0; k < binCount_[u].size(); ++k)
+        cellStart_[static_cast<std::size_t>(binFirst_[u]) + k + 1] += binCount_[u][k];
+    for (std::size_t c = 0; c < cells; ++c) cellStart_[c + 1] += cellStart_[c];
+  }
+  // Where thread t's first point of each of its cells goes: after the threads before it.
+  std::vector<std::int32_t>& cursor = binCursor_[t];
+  cursor.resize(count.size());
+  for (std::size_t k = 0; k < count.size(); ++k) {
+    const int c = cmin + static_cast<int>(k);
+    std::int32_t at = cellStart_[static_cast<std::size_t>(c)];
+    for (std::size_t u = 0; u < t; ++u) {
+      const int ku = c - binFirst_[u];
+      if (ku >= 0 && static_cast<std::size_t>(ku) < binCount_[u].size())
+        at += binCount_[u][static_cast<std::size_t>(ku)];
+    }
+    cursor[k] = at;
+  }
+  std::int32_t* sorted = sorted_.data();
+  std::int32_t* rank = rank_.data();
   double* xs = xs_.data();
   double* ys = ys_.data();
   std::int32_t* fluidS = fluidS_.data();
-  std::int32_t* rank = rank_.data();
-#pragma omp parallel for schedule(static)
-  for (std::size_t k = 0; k < n; ++k) {
-    const auto j = static_cast<std::size_t>(sorted[k]);
-    rank[j] = static_cast<std::int32_t>(k);
-    xs[k] = x[j];
-    ys[k] = y[j];
-    fluidS[k] = kind[j] == kFluid ? 1 : 0;
+  for (std::size_t i = lo; i < hi; ++i) {
+    const std::int32_t k = cursor[static_cast<std::size_t>(cellOf_[i] - cmin)]++;
+    sorted[k] = static_cast<std::int32_t>(i);
+    rank[i] = k;
+    xs[k] = x[i];
+    ys[k] = y[i];
+    fluidS[k] = kind[i] == kFluid ? 1 : 0;
   }
+#pragma omp barrier
+}
 
-  long long pairs = 0, listedFluid = 0;
-  int maxCount = 0;
+void NeighbourList::buildLists() {
 #if defined(SPHDEM_LIST_AVX2)
   static const bool avx2 = haveAvx2();
 #else
   const bool avx2 = false;
 #endif
-  const Inputs in{&grid, xs, ys, sorted, rank_.data(), fluidS, kind, n, r2max, wallLists, avx2};
-#pragma omp parallel reduction(+ : pairs, listedFluid) reduction(max : maxCount)
-  for (int r = omp_get_thread_num(); r < threads; r += omp_get_num_threads()) {
+  const Inputs in{xs_.data(), ys_.data(), sorted_.data(), rank_.data(), fluidS_.data(),
+                  kind_, n_, r2max_, wallLists_, avx2};
+  // Range r on thread r of a full team (schedule(static, 1)): the pair loops take the same
+  // ranges (FluidSolver::forListRanges), so each thread reads the lists it wrote.
+#pragma omp for schedule(static, 1) nowait
+  for (int r = 0; r < threads_; ++r) {
     const std::size_t lo = bounds_[static_cast<std::size_t>(r)];
     const std::size_t hi = bounds_[static_cast<std::size_t>(r) + 1];
-    const Totals t = buildRange(in, lo, hi, segments_[static_cast<std::size_t>(r)]);
+    totals_[static_cast<std::size_t>(r)] = buildRange(in, lo, hi, segments_[static_cast<std::size_t>(r)]);
+  }
+}
+
+void NeighbourList::finish() {
+  long long pairs = 0, listedFluid = 0;
+  int maxCount = 0;
+  for (const Totals& t : totals_) {
     pairs += t.pairs;
     listedFluid += t.listedFluid;
     maxCount = std::max(maxCount, t.maxCount);
@@ -268,8 +387,12 @@ std::size_t NeighbourList::memoryBytes() const {
                       counts_.capacity() * sizeof(std::int32_t) +
                       (xs_.capacity() + ys_.capacity()) * sizeof(double) +
                       (fluidS_.capacity() + rank_.capacity()) * sizeof(std::int32_t) +
-                      bounds_.capacity() * sizeof(std::size_t);
+                      bounds_.capacity() * sizeof(std::size_t) +
+                      (cellStart_.capacity() + cellOf_.capacity() + sorted_.capacity()) *
+                          sizeof(std::int32_t);
   for (const auto& s : segments_) bytes += s.capacity() * sizeof(std::int32_t);
+  for (const auto* per : {&binCount_, &binCursor_})
+    for (const auto& v : *per) bytes += v.capacity() * sizeof(std::int32_t);
   return bytes;
 }
 

@@ -9,19 +9,38 @@
 // copies of the positions in cell order (contiguous, branch-free), and the lists are packed
 // (compressed rows): each thread fills one segment for a contiguous range of particles, and
 // of(i) points into it. No allocation once the segments have grown to their working size.
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
 
-#include "common/neighbours/CellGrid.hpp"
 #include "fluid_sph/ParticleSet.hpp"
 
 namespace sphdem::fluid {
 
 class NeighbourList {
  public:
-  void build(const neighbours::CellGrid& grid, const ParticleSet& ps, double radius,
-             bool wallLists);
+  /// The whole rebuild on the OpenMP threads (call it outside a parallel region).
+  void build(const ParticleSet& ps, double radius, bool wallLists);
+
+  // The rebuild in phases, so that FluidSolver::step runs it inside its one parallel region
+  // (fork/join and barriers cost futex round trips; see fluid_sph/README.md, Performance).
+  /// Serial, outside any region: sizes the buffers for ps and splits the particles into
+  /// `threads` contiguous list ranges.
+  void prepare(const ParticleSet& ps, bool wallLists, int threads);
+  /// Orphaned: every thread of a region, or one thread outside any. Bins the particles into
+  /// cells of side `radius` (the cell order of neighbours::CellGrid::build: row-major cells,
+  /// increasing index within a cell) and copies the positions in cell order; ends with a
+  /// barrier.
+  void bin(const ParticleSet& ps, double radius);
+  /// Orphaned, after bin(): range r is listed by thread r of the team, no barrier at the end
+  /// (range r's lists may be read by thread r at once, by the others after a barrier).
+  void buildLists();
+  /// Serial, after the region: the totals of the last buildLists().
+  void finish();
+  /// Particle indices in cell order (of the last bin()).
+  std::span<const std::int32_t> cellOrder() const { return sorted_; }
 
   std::span<const std::int32_t> of(std::size_t i) const {
     return {begin_[i], static_cast<std::size_t>(counts_[i])};
@@ -41,7 +60,6 @@ class NeighbourList {
 
  private:
   struct Inputs {
-    const neighbours::CellGrid* grid;
     const double *x, *y;                        // positions in cell order
     const std::int32_t *sorted, *rank, *fluid;  // cell order -> index, index -> cell order
     const std::int32_t* kind;
@@ -60,6 +78,30 @@ class NeighbourList {
   /// new count.
   static std::size_t listRun(const Inputs& in, std::size_t i, bool fluid, std::int32_t b,
                              std::int32_t e, std::int32_t* out, std::size_t c);
+
+  int cellIndex(double px, double py) const {
+    const int cx = std::clamp(static_cast<int>((px - x0_) / cellSize_), 0, nx_ - 1);
+    const int cy = std::clamp(static_cast<int>((py - y0_) / cellSize_), 0, ny_ - 1);
+    return cy * nx_ + cx;
+  }
+  /// The 3x3 block of cells around particle i as up to three ranges of cell-order positions
+  /// (one per row, bottom row first); returns how many.
+  int candidateRanges(std::size_t i, std::int32_t (&b)[3], std::int32_t (&e)[3]) const;
+
+  // Cell grid (bin()).
+  double x0_ = 0, y0_ = 0, cellSize_ = 1;
+  int nx_ = 0, ny_ = 0;
+  std::vector<std::int32_t> cellStart_, cellOf_, sorted_;
+  std::vector<std::array<double, 4>> box_;               // per thread: its points' bounding box
+  std::vector<std::vector<std::int32_t>> binCount_;      // per thread: counts over its cells
+  std::vector<std::vector<std::int32_t>> binCursor_;     // per thread: insertion cursors
+  std::vector<int> binFirst_;                            // per thread: its first cell
+  std::size_t n_ = 0;
+  const std::int32_t* kind_ = nullptr;  // of the particles given to prepare()
+  bool wallLists_ = false;
+  int threads_ = 1;
+  double r2max_ = 0;
+  std::vector<Totals> totals_;                           // per list range
 
   std::vector<const std::int32_t*> begin_;
   std::vector<std::int32_t> counts_;
