@@ -2,6 +2,7 @@
 add_library(sphdem_participant
   participant/Channel.cpp
   participant/InterfaceData.cpp
+  participant/InterfaceWire.cpp
   participant/Messages.cpp
   participant/Participant.cpp)
 target_include_directories(sphdem_participant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/participant)

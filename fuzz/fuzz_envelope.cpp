@@ -1,15 +1,20 @@
 // libFuzzer target: one frame off the wire, through exactly what a receiver does with it —
-// decodeEnvelope() (size limit, protobuf parse), then the checks the coupler and the
-// participants run on its body (InterfaceState, InterfaceForces against the state's ids, the
-// Welcome's schedule). A refusal is a CouplingError; anything else (a crash, a sanitizer
-// report, another exception, a message that does not survive a re-encode) is a finding.
+// readBulk() (the in-place reader of InterfaceState/InterfaceForces) or decodeEnvelope() (size
+// limit, protobuf parse), then the checks the coupler and the participants run on its body
+// (InterfaceState, InterfaceForces against the state's ids, the Welcome's schedule). A refusal
+// is a CouplingError; anything else (a crash, a sanitizer report, another exception, a message
+// that does not survive a re-encode, bytes readBulk accepts but reads otherwise than protobuf,
+// or an in-place re-encode that is not protobuf's bytes) is a finding.
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <cstdio>
+#include <cstring>
 #include <string>
 
 #include "Channel.hpp"
 #include "InterfaceData.hpp"
+#include "InterfaceWire.hpp"
 #include "Messages.hpp"
 #include "Protocol.hpp"
 
@@ -56,15 +61,82 @@ void checkBody(const v1::Envelope& e) {
   }
 }
 
+[[noreturn]] void finding(const char* what) {
+  std::fprintf(stderr, "readBulk disagrees with protobuf: %s\n", what);
+  std::abort();
+}
+
+bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+template <class Repeated>
+bool sameArray(const DoubleArray& a, const Repeated& r) {
+  if (a.size() != static_cast<std::size_t>(r.size())) return false;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (!sameBits(a[k], r.Get(static_cast<int>(k)))) return false;
+  return true;
+}
+
+/// Bytes readBulk accepted: protobuf must parse them to the same message, and encoding that
+/// message in place must give protobuf's own bytes for it.
+void checkBulkAgainstProtobuf(const BulkMessage& b, const v1::Envelope& e) {
+  if (b.protocolVersion != e.protocol_version() || b.sequence != e.sequence())
+    finding("version or sequence");
+  if (b.body != static_cast<int>(e.body_case())) finding("body");
+  std::string mine;
+  if (e.has_state()) {
+    const auto& m = e.state();
+    const BulkScalars& s = b.scalars;
+    if (s.window != m.window() || !sameBits(s.time, m.time()) ||
+        s.finalWindow != m.final_window() || !sameBits(s.computeSeconds, m.compute_s()) ||
+        !sameBits(s.waitSeconds, m.wait_s()))
+      finding("state scalars");
+    if (!std::equal(b.ids.begin(), b.ids.end(), m.ids().begin(), m.ids().end()))
+      finding("state ids");
+    if (!sameArray(b.arrays[0], m.x()) || !sameArray(b.arrays[1], m.y()) ||
+        !sameArray(b.arrays[2], m.vx()) || !sameArray(b.arrays[3], m.vy()) ||
+        !sameArray(b.arrays[4], m.radius()))
+      finding("state arrays");
+    const InterfaceStateView v = b.stateView();
+    if (v.x.size() != v.ids.size() || v.y.size() != v.ids.size() || v.vx.size() != v.ids.size() ||
+        v.vy.size() != v.ids.size() || v.radius.size() != v.ids.size())
+      return;  // the encoder is only given equal lengths (validate() comes first)
+    BulkEncoder enc(b.protocolVersion, b.sequence, s, v);
+    mine.resize(enc.size());
+    enc.write(mine.data());
+  } else {
+    const auto& m = e.forces();
+    const BulkScalars& s = b.scalars;
+    if (s.window != m.window() || !sameBits(s.time, m.time()) ||
+        s.finalWindow != m.final_window() || !sameBits(s.reactionX, m.reaction_x()) ||
+        !sameBits(s.reactionY, m.reaction_y()) || !sameBits(s.computeSeconds, m.compute_s()) ||
+        !sameBits(s.waitSeconds, m.wait_s()))
+      finding("forces scalars");
+    if (!std::equal(b.ids.begin(), b.ids.end(), m.ids().begin(), m.ids().end()))
+      finding("forces ids");
+    if (!sameArray(b.arrays[0], m.fx()) || !sameArray(b.arrays[1], m.fy()))
+      finding("forces arrays");
+    const InterfaceForcesView v = b.forcesView();
+    if (v.fx.size() != v.ids.size() || v.fy.size() != v.ids.size()) return;
+    BulkEncoder enc(b.protocolVersion, b.sequence, s, v);
+    mine.resize(enc.size());
+    enc.write(mine.data());
+  }
+  if (mine != e.SerializeAsString()) finding("the in-place encoding differs from protobuf's");
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  BulkMessage bulk;
+  const bool inPlace = size <= kMaxMessageBytes && readBulk(data, size, bulk);
   v1::Envelope e;
   try {
     decodeEnvelope(data, size, "the fuzzer", e);
   } catch (const CouplingError&) {
+    if (inPlace) finding("readBulk accepted bytes protobuf refuses");
     return 0;  // refused by name: the expected outcome for most inputs
   }
+  if (inPlace) checkBulkAgainstProtobuf(bulk, e);
   // What parsed must re-encode and parse again (the coupler relays what it received).
   std::string again;
   if (!e.SerializeToString(&again)) {

@@ -267,9 +267,15 @@ void Coupler::relayTo(const std::string& peer, Received& r, bool last) {
   const bool senderSetLast = e.has_state() ? e.state().final_window() : e.forces().final_window();
   try {
     if (senderSetLast && !last) {  // only an encoding afresh can clear it (rare: not our sides)
-      if (e.has_state()) e.mutable_state()->set_final_window(false);
-      else e.mutable_forces()->set_final_window(false);
-      channel_->send(e, peer);
+      if (e.has_state()) {
+        BulkScalars s = scalarsOf(e.state());
+        s.finalWindow = false;
+        channel_->sendState(s, r.stateView(), peer);
+      } else {
+        BulkScalars s = scalarsOf(e.forces());
+        s.finalWindow = false;
+        channel_->sendForces(s, r.forcesView(), peer);
+      }
       return;
     }
     v1::Envelope changes;
@@ -301,11 +307,12 @@ void Coupler::runWindow(std::uint64_t n) {
   if (state.window() != n)
     throw CouplingError("coupler: InterfaceState from the solid is for window " +
                         std::to_string(state.window()) + ", expected " + std::to_string(n));
-  validate(view(state), "solid (" + solidName_ + ")");
+  const InterfaceStateView stateArrays = in.stateView();  // in the frame as it came
+  validate(stateArrays, "solid (" + solidName_ + ")");
   // 2. coupler -> fluid.
   relayTo("fluid", in, last);
-  if (record_) fromMessage(state, state_);
-  stateIds_.assign(state.ids().begin(), state.ids().end());
+  if (record_) state_ = in.toState();
+  stateIds_.assign(stateArrays.ids.begin(), stateArrays.ids.end());
   double relay = std::chrono::duration<double>(Clock::now() - relayStart).count();
   // 3. fluid -> coupler: window-averaged forces; the ids must be the state's.
   Received out = receiveFrom("fluid", v1::Envelope::kForces, "InterfaceForces");
@@ -316,11 +323,12 @@ void Coupler::runWindow(std::uint64_t n) {
   if (forces.window() != n)
     throw CouplingError("coupler: InterfaceForces from the fluid is for window " +
                         std::to_string(forces.window()) + ", expected " + std::to_string(n));
-  validate(view(forces), stateIds_, "fluid (" + fluidName_ + ")");
+  const InterfaceForcesView forceArrays = out.forcesView();
+  validate(forceArrays, stateIds_, "fluid (" + fluidName_ + ")");
   // Newton's third law: total force on the solid + total force of the solid on the fluid = 0.
-  for (int k = 0; k < forces.fx_size(); ++k) {
-    w.forceX += forces.fx(k);
-    w.forceY += forces.fy(k);
+  for (std::size_t k = 0; k < forceArrays.fx.size(); ++k) {
+    w.forceX += forceArrays.fx[k];
+    w.forceY += forceArrays.fy[k];
   }
   w.residual = std::hypot(w.forceX + forces.reaction_x(), w.forceY + forces.reaction_y());
   w.interfaceParticles = stateIds_.size();
@@ -330,7 +338,7 @@ void Coupler::runWindow(std::uint64_t n) {
   relay += std::chrono::duration<double>(Clock::now() - relayStart).count();
   w.relaySeconds = relay;
   if (record_) {
-    fromMessage(forces, forces_);
+    forces_ = out.toForces();
     record_->append(w, state_, forces_);
   }
   if (onWindow_) onWindow_(w);

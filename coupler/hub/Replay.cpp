@@ -173,7 +173,7 @@ void Replay::stop(const std::string& reason) noexcept {
 }
 
 void Replay::receive(int expected, const char* what, void* out) {
-  auto* envelope = static_cast<v1::Envelope*>(out);
+  auto* received = static_cast<Received*>(out);
   const auto timeout = std::chrono::milliseconds(
       static_cast<long long>(std::llround(options_.timeoutSeconds * 1000.0)));
   auto deadline = Clock::now() + timeout;
@@ -214,7 +214,7 @@ void Replay::receive(int expected, const char* what, void* out) {
     if (static_cast<int>(e.body_case()) != expected)
       throw CouplingError("replay: expected " + std::string(what) + " from the " + peer_ +
                           ", got " + bodyName(e) + " (messages out of order)");
-    *envelope = std::move(e);
+    *received = std::move(*r);
     return;
   }
 }
@@ -282,10 +282,9 @@ bool Replay::same(double want, double got) const {
 }
 
 void Replay::runSolidWindow(std::uint64_t n, ReplayResult& r) {
-  v1::Envelope in;
+  Received in;
   receive(v1::Envelope::kState, "InterfaceState", &in);
-  InterfaceState got;
-  fromMessage(in.state(), got);
+  InterfaceState got = in.toState();
   if (got.window != n)
     throw CouplingError("replay: InterfaceState from the solid is for window " +
                         std::to_string(got.window) + ", expected " + std::to_string(n));
@@ -343,10 +342,9 @@ void Replay::runFluidWindow(std::uint64_t n, ReplayResult& r) {
   v1::Envelope out;
   toMessage(s, *out.mutable_state());
   channel_->send(out, peer_);
-  v1::Envelope in;
+  Received in;
   receive(v1::Envelope::kForces, "InterfaceForces", &in);
-  InterfaceForces got;
-  fromMessage(in.forces(), got);
+  InterfaceForces got = in.toForces();
   if (got.window != n)
     throw CouplingError("replay: InterfaceForces from the fluid is for window " +
                         std::to_string(got.window) + ", expected " + std::to_string(n));
@@ -377,8 +375,8 @@ void Replay::runFluidWindow(std::uint64_t n, ReplayResult& r) {
 }
 
 void Replay::farewell() {
-  v1::Envelope e;
-  receive(v1::Envelope::kGoodbye, "Goodbye", &e);
+  Received goodbye;
+  receive(v1::Envelope::kGoodbye, "Goodbye", &goodbye);
 }
 
 ReplayResult Replay::run() {

@@ -68,7 +68,8 @@ class Replay {
 
  private:
   void handshake();
-  void receive(int expected, const char* what, void* envelope);
+  /// The next message from the side into `received` (a Received), heartbeats skipped.
+  void receive(int expected, const char* what, void* received);
   void runSolidWindow(std::uint64_t n, ReplayResult& r);
   void runFluidWindow(std::uint64_t n, ReplayResult& r);
   void farewell();

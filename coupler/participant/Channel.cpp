@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <zmq.hpp>
 
+#include "Messages.hpp"
 #include "Protocol.hpp"
 
 namespace sphdem::coupling {
@@ -107,10 +108,71 @@ std::string printableId(const std::string& id) {
   return out;
 }
 
-void decodeEnvelope(const void* data, std::size_t size, const std::string& who, v1::Envelope& out) {
+namespace {
+
+void refuseOversize(std::size_t size, const std::string& who) {
   if (size > kMaxMessageBytes)
     throw CouplingError("message too large from " + who + ": " + std::to_string(size) +
                         " bytes, more than the limit of " + sizeText(kMaxMessageBytes));
+}
+
+/// The scalars of a bulk message read in place, set on `e` (its arrays stay in the frame).
+void setScalars(const BulkMessage& b, v1::Envelope& e) {
+  e.set_protocol_version(b.protocolVersion);
+  e.set_sequence(b.sequence);
+  const BulkScalars& s = b.scalars;
+  if (b.body == v1::Envelope::kState) {
+    auto* m = e.mutable_state();
+    m->set_window(s.window);
+    m->set_time(s.time);
+    m->set_final_window(s.finalWindow);
+    m->set_compute_s(s.computeSeconds);
+    m->set_wait_s(s.waitSeconds);
+  } else {
+    auto* m = e.mutable_forces();
+    m->set_window(s.window);
+    m->set_time(s.time);
+    m->set_reaction_x(s.reactionX);
+    m->set_reaction_y(s.reactionY);
+    m->set_final_window(s.finalWindow);
+    m->set_compute_s(s.computeSeconds);
+    m->set_wait_s(s.waitSeconds);
+  }
+}
+
+}  // namespace
+
+InterfaceStateView Received::stateView() const {
+  return bulk ? bulk->stateView() : view(envelope.state());
+}
+InterfaceForcesView Received::forcesView() const {
+  return bulk ? bulk->forcesView() : view(envelope.forces());
+}
+
+InterfaceState Received::toState() const {
+  const auto& m = envelope.state();
+  InterfaceState s;
+  s.window = m.window();
+  s.time = m.time();
+  s.finalWindow = m.final_window();
+  copyArrays(stateView(), s);
+  return s;
+}
+
+InterfaceForces Received::toForces() const {
+  const auto& m = envelope.forces();
+  InterfaceForces f;
+  f.window = m.window();
+  f.time = m.time();
+  f.reactionX = m.reaction_x();
+  f.reactionY = m.reaction_y();
+  f.finalWindow = m.final_window();
+  copyArrays(forcesView(), f);
+  return f;
+}
+
+void decodeEnvelope(const void* data, std::size_t size, const std::string& who, v1::Envelope& out) {
+  refuseOversize(size, who);
   if (!out.ParseFromArray(data, static_cast<int>(size)))
     throw CouplingError("malformed message from " + who + ": " + std::to_string(size) +
                         " bytes that are not a valid Envelope");
@@ -182,7 +244,7 @@ bool Channel::send(v1::Envelope& e, const std::string& to, bool dontWait) {
   const std::size_t size = e.ByteSizeLong();
   zmq::message_t frame(size);
   e.SerializeWithCachedSizesToArray(static_cast<std::uint8_t*>(frame.data()));
-  return sendFrame(frame, e, to, dontWait);
+  return sendFrame(frame, bodyName(e), to, dontWait);
 }
 
 void Channel::forward(const Received& r, v1::Envelope& changes, const std::string& to) {
@@ -194,10 +256,26 @@ void Channel::forward(const Received& r, v1::Envelope& changes, const std::strin
   auto* out = static_cast<std::uint8_t*>(frame.data());
   std::memcpy(out, r.frame->data(), head);
   changes.SerializeWithCachedSizesToArray(out + head);
-  sendFrame(frame, r.envelope, to, false);
+  sendFrame(frame, bodyName(r.envelope), to, false);
 }
 
-bool Channel::sendFrame(zmq::message_t& frame, const v1::Envelope& e, const std::string& to,
+void Channel::sendEncoded(const BulkEncoder& encoder, const std::string& body,
+                          const std::string& to) {
+  zmq::message_t frame(encoder.size());
+  encoder.write(frame.data());
+  sendFrame(frame, body, to, false);
+}
+
+void Channel::sendState(const BulkScalars& s, const InterfaceStateView& v, const std::string& to) {
+  sendEncoded(BulkEncoder(kProtocolVersion, sentSequence_[to] + 1, s, v), "InterfaceState", to);
+}
+
+void Channel::sendForces(const BulkScalars& s, const InterfaceForcesView& v,
+                         const std::string& to) {
+  sendEncoded(BulkEncoder(kProtocolVersion, sentSequence_[to] + 1, s, v), "InterfaceForces", to);
+}
+
+bool Channel::sendFrame(zmq::message_t& frame, const std::string& body, const std::string& to,
                         bool dontWait) {
   const std::size_t size = frame.size();
   try {
@@ -209,7 +287,7 @@ bool Channel::sendFrame(zmq::message_t& frame, const v1::Envelope& e, const std:
     }
     if (!socket_->send(frame, flags)) return false;
   } catch (const zmq::error_t& err) {
-    throw PeerError("cannot send " + bodyName(e) + (to.empty() ? "" : " to the " + to) + ": " +
+    throw PeerError("cannot send " + body + (to.empty() ? "" : " to the " + to) + ": " +
                     err.what() + (kind_ == Kind::Router ? " (is it still connected?)" : ""));
   }
   ++sentSequence_[to];
@@ -250,7 +328,14 @@ std::optional<Received> Channel::receive(std::chrono::milliseconds timeout) {
   }
   std::string who = kind_ == Kind::Dealer ? "the coupler" : "the " + printableId(r.from);
   if (extra) throw CouplingError("malformed message from " + who + ": more than one frame");
-  decodeEnvelope(frame->data(), frame->size(), who, r.envelope);
+  refuseOversize(frame->size(), who);
+  BulkMessage bulk;
+  if (readBulk(frame->data(), frame->size(), bulk)) {
+    setScalars(bulk, r.envelope);
+    r.bulk = std::move(bulk);
+  } else {
+    decodeEnvelope(frame->data(), frame->size(), who, r.envelope);
+  }
   r.frame = std::move(frame);
   if (r.envelope.protocol_version() == kProtocolVersion) {
     // Each sender counts its messages from 1 (the coupler's one counter spans both

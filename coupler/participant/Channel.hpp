@@ -9,6 +9,8 @@
 #include <optional>
 #include <string>
 
+#include "InterfaceData.hpp"
+#include "InterfaceWire.hpp"
 #include "coupling.pb.h"
 
 namespace zmq {
@@ -27,8 +29,18 @@ inline constexpr std::size_t kTransportLimitBytes = std::size_t{256} << 20;
 
 struct Received {
   std::string from;  // routing id of the sender (ROUTER side), empty on the DEALER side
+  /// The message. For an InterfaceState or InterfaceForces read in place (`bulk`), every
+  /// field but the arrays: read those with stateView() / forcesView().
   v1::Envelope envelope;
   std::shared_ptr<const zmq::message_t> frame;  // the bytes it came as (for Channel::forward)
+  std::optional<BulkMessage> bulk;              // the arrays, in `frame` (InterfaceWire.hpp)
+
+  /// The arrays of the InterfaceState / InterfaceForces body, wherever they are.
+  InterfaceStateView stateView() const;
+  InterfaceForcesView forcesView() const;
+  /// The body as the plain struct, its arrays copied once.
+  InterfaceState toState() const;
+  InterfaceForces toForces() const;
 };
 
 class Channel {
@@ -46,6 +58,10 @@ class Channel {
   /// With `dontWait`, a full queue (a live peer that has not read for a while) sends nothing
   /// and returns false instead of waiting; otherwise it returns true.
   bool send(v1::Envelope& e, const std::string& to = {}, bool dontWait = false);
+  /// Sends an InterfaceState (InterfaceForces) with the scalars of `s` and the arrays of `v`,
+  /// written into the frame from where they are (BulkEncoder), stamped as send() does.
+  void sendState(const BulkScalars& s, const InterfaceStateView& v, const std::string& to = {});
+  void sendForces(const BulkScalars& s, const InterfaceForcesView& v, const std::string& to = {});
   /// Sends the message `r` came as on to `to`, changed only by the fields set in `changes`
   /// (which gets this channel's version and sequence; `r` must come from this channel's
   /// receive()). Protobuf reads a message followed by another as the two merged, the later
@@ -53,7 +69,9 @@ class Channel {
   /// instead of encoding every array again. `changes` cannot clear a field (proto3 does not
   /// write false or 0): for that, send() the decoded envelope.
   void forward(const Received& r, v1::Envelope& changes, const std::string& to);
-  /// Waits at most `timeout` for one message. Returns nullopt on timeout. Throws
+  /// Waits at most `timeout` for one message. Returns nullopt on timeout. An InterfaceState
+  /// or InterfaceForces in a plain encoding is read in place (Received::bulk); any other
+  /// message is parsed by protobuf. Throws
   /// CouplingError on a frame that is not a valid Envelope (naming the sender and size), on
   /// more than one frame, and on a sequence number that is not larger than the sender's
   /// previous one (a message repeated or reordered; checked for our protocol version).
@@ -71,8 +89,10 @@ class Channel {
   Kind kind_;
   std::string endpoint_;
   std::map<std::string, std::uint64_t> sentSequence_;  // per receiver (ROUTER) or "" (DEALER)
-  /// Sends a frame that holds `e` encoded (`e` names the body in an error) and counts it.
-  bool sendFrame(zmq::message_t& frame, const v1::Envelope& e, const std::string& to, bool dontWait);
+  /// Sends a frame that holds a message with body `body` (named in an error) and counts it.
+  bool sendFrame(zmq::message_t& frame, const std::string& body, const std::string& to,
+                 bool dontWait);
+  void sendEncoded(const BulkEncoder& encoder, const std::string& body, const std::string& to);
 
   std::size_t bytesSent_ = 0;
   int receiveTimeoutMs_ = -1;  // ZMQ_RCVTIMEO as last set (-1: ZeroMQ's default, wait forever)

@@ -34,30 +34,32 @@ void checkLength(std::size_t n, std::size_t expected, const char* message, const
 constexpr std::uint32_t kExponentBits = 0x7ff00000;
 constexpr std::size_t kHighWord = std::endian::native == std::endian::little ? 1 : 0;
 
-std::uint32_t word(const double& v, std::size_t k) {
+/// The high (k = kHighWord) or low 32-bit word of element i.
+std::uint32_t word(const DoubleArray& v, std::size_t i, std::size_t k) {
   std::uint32_t w;
-  std::memcpy(&w, reinterpret_cast<const unsigned char*>(&v) + 4 * k, 4);
+  std::memcpy(&w, v.bytes() + 8 * i + 4 * k, 4);
   return w;
 }
 
 /// True if every value is finite: one branch-free pass. Only a failure looks for the index.
-bool allFinite(std::span<const double> v) {
+bool allFinite(const DoubleArray& v) {
   std::uint32_t bad = 0;
-  for (const double& a : v) bad |= (word(a, kHighWord) & kExponentBits) == kExponentBits;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    bad |= (word(v, i, kHighWord) & kExponentBits) == kExponentBits;
   return bad == 0;
 }
 
 /// True if every value is finite and > 0.
-bool allFinitePositive(std::span<const double> v) {
+bool allFinitePositive(const DoubleArray& v) {
   std::uint32_t bad = 0;
-  for (const double& a : v) {
-    const std::uint32_t high = word(a, kHighWord), low = word(a, 1 - kHighWord);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const std::uint32_t high = word(v, i, kHighWord), low = word(v, i, 1 - kHighWord);
     bad |= ((high & kExponentBits) == kExponentBits) | (high >> 31) | ((high | low) == 0);
   }
   return bad == 0;
 }
 
-void checkFinite(std::span<const double> v, std::span<const std::int64_t> ids, const char* message,
+void checkFinite(const DoubleArray& v, std::span<const std::int64_t> ids, const char* message,
                  const char* field, const std::string& from) {
   if (allFinite(v)) return;
   for (std::size_t k = 0; k < v.size(); ++k)

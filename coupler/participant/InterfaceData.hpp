@@ -1,7 +1,9 @@
 #pragma once
 // The data that crosses the interface each window, as plain arrays (the solvers never see
 // protobuf). Arrays are parallel: index k describes the particle ids[k].
+#include <bit>
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <string>
 #include <vector>
@@ -58,18 +60,57 @@ inline constexpr double kMaxTimeoutSeconds = 1e7;
 /// heartbeat_interval_s are in [0, kMaxTimeoutSeconds].
 void validate(const WindowSchedule& w, const std::string& from);
 
-/// The arrays of an InterfaceState wherever they live (these structs, or a decoded message:
-/// Messages.hpp), so that a relay can check a message without copying it.
+static_assert(std::endian::native == std::endian::little,
+              "DoubleArray reads the wire's little-endian doubles as this host's own");
+
+/// `size()` doubles at any byte address: a std::vector's, or a packed field inside a received
+/// frame (InterfaceWire.hpp), which has no alignment, so it is read element by element through
+/// memcpy (one unaligned load) instead of being copied into an aligned array first.
+class DoubleArray {
+ public:
+  DoubleArray() = default;
+  DoubleArray(std::span<const double> v)  // NOLINT: a vector or span is a DoubleArray
+      : bytes_(reinterpret_cast<const unsigned char*>(v.data())), size_(v.size()) {}
+  DoubleArray(const std::vector<double>& v) : DoubleArray(std::span<const double>(v)) {}  // NOLINT
+  /// `n` little-endian doubles starting at `bytes`.
+  static DoubleArray atBytes(const void* bytes, std::size_t n) {
+    DoubleArray a;
+    a.bytes_ = static_cast<const unsigned char*>(bytes);
+    a.size_ = n;
+    return a;
+  }
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  const unsigned char* bytes() const { return bytes_; }
+  double operator[](std::size_t k) const {
+    double v;
+    std::memcpy(&v, bytes_ + 8 * k, 8);
+    return v;
+  }
+  /// out = these values (one memcpy).
+  void copyTo(std::vector<double>& out) const {
+    out.resize(size_);
+    if (size_ > 0) std::memcpy(out.data(), bytes_, 8 * size_);
+  }
+
+ private:
+  const unsigned char* bytes_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+/// The arrays of an InterfaceState wherever they live (these structs, a decoded message:
+/// Messages.hpp, or a received frame read in place: InterfaceWire.hpp), so that a relay can
+/// check a message without copying it.
 struct InterfaceStateView {
   double time = 0.0;
   std::span<const std::int64_t> ids;
-  std::span<const double> x, y, vx, vy, radius;
+  DoubleArray x, y, vx, vy, radius;
 };
 struct InterfaceForcesView {
   std::uint64_t window = 0;
   double time = 0.0;
   std::span<const std::int64_t> ids;
-  std::span<const double> fx, fy;
+  DoubleArray fx, fy;
   double reactionX = 0.0, reactionY = 0.0;
 };
 inline InterfaceStateView view(const InterfaceState& s) {
@@ -77,6 +118,21 @@ inline InterfaceStateView view(const InterfaceState& s) {
 }
 inline InterfaceForcesView view(const InterfaceForces& f) {
   return {f.window, f.time, f.ids, f.fx, f.fy, f.reactionX, f.reactionY};
+}
+
+/// The arrays of `v` into `s` (one copy each); the other fields are left as they are.
+inline void copyArrays(const InterfaceStateView& v, InterfaceState& s) {
+  s.ids.assign(v.ids.begin(), v.ids.end());
+  v.x.copyTo(s.x);
+  v.y.copyTo(s.y);
+  v.vx.copyTo(s.vx);
+  v.vy.copyTo(s.vy);
+  v.radius.copyTo(s.radius);
+}
+inline void copyArrays(const InterfaceForcesView& v, InterfaceForces& f) {
+  f.ids.assign(v.ids.begin(), v.ids.end());
+  v.fx.copyTo(f.fx);
+  v.fy.copyTo(f.fy);
 }
 
 /// Throws CouplingError naming `from`, the field and the offending index if the arrays differ

@@ -75,4 +75,26 @@ InterfaceForcesView view(const v1::InterfaceForces& m) {
           m.reaction_y()};
 }
 
+BulkScalars scalarsOf(const v1::InterfaceState& m) {
+  BulkScalars s;
+  s.window = m.window();
+  s.time = m.time();
+  s.finalWindow = m.final_window();
+  s.computeSeconds = m.compute_s();
+  s.waitSeconds = m.wait_s();
+  return s;
+}
+
+BulkScalars scalarsOf(const v1::InterfaceForces& m) {
+  BulkScalars s;
+  s.window = m.window();
+  s.time = m.time();
+  s.finalWindow = m.final_window();
+  s.computeSeconds = m.compute_s();
+  s.waitSeconds = m.wait_s();
+  s.reactionX = m.reaction_x();
+  s.reactionY = m.reaction_y();
+  return s;
+}
+
 }  // namespace sphdem::coupling

@@ -49,7 +49,7 @@ void Participant::expectPhase(Phase p, const char* call) const {
 }
 
 void Participant::receiveInto(void* out, int expectedBody, const char* what, double timeoutSeconds) {
-  auto* envelope = static_cast<v1::Envelope*>(out);
+  auto* received = static_cast<Received*>(out);
   countCompute();
   auto waitStart = Clock::now();
   const auto timeout =
@@ -85,7 +85,7 @@ void Participant::receiveInto(void* out, int expectedBody, const char* what, dou
     if (static_cast<int>(e.body_case()) != expectedBody)
       throw CouplingError("Participant '" + options_.name + "': expected " + what +
                           " from the coupler, got " + bodyName(e));
-    *envelope = std::move(e);
+    *received = std::move(*r);
     break;
   }
   sinceLast_.waitSeconds += secondsSince(waitStart);
@@ -117,9 +117,9 @@ void Participant::initialize() {
   h->set_program(options_.program);
   h->set_supports_checkpoints(options_.supportsCheckpoints);
   channel_->send(hello);
-  v1::Envelope welcome;
+  Received welcome;
   receiveInto(&welcome, v1::Envelope::kWelcome, "Welcome", options_.connectTimeoutSeconds);
-  const auto& w = welcome.welcome();
+  const auto& w = welcome.envelope.welcome();
   validate(WindowSchedule{w.window_size(), w.start_time(), w.end_time(), w.windows(), w.scheme(),
                           w.timeout_s(), w.heartbeat_interval_s()},
            "coupler");
@@ -170,16 +170,17 @@ void Participant::writeState(const InterfaceState& state) {
     throw CouplingError("Participant '" + options_.name + "': writeState() is the solid's call");
   expectPhase(Phase::WindowStart, "writeState()");
   expectNoCheckpointDue("writeState()");
-  v1::Envelope e;
-  auto* m = e.mutable_state();
-  toMessage(state, *m);  // straight into the message (a copy of the state cost a 5 MB memcpy at 100 k)
-  m->set_window(window_);
-  m->set_time(time());
-  validate(view(*m), std::string("local solid (") + options_.name + ")");  // what is sent
+  BulkScalars s;
+  s.window = window_;
+  s.time = time();
+  InterfaceStateView v = view(state);
+  v.time = s.time;
+  validate(v, std::string("local solid (") + options_.name + ")");  // what is sent
   countCompute();
-  m->set_compute_s(sinceLast_.computeSeconds);
-  m->set_wait_s(sinceLast_.waitSeconds);
-  channel_->send(e);
+  s.computeSeconds = sinceLast_.computeSeconds;
+  s.waitSeconds = sinceLast_.waitSeconds;
+  // Encoded from the state's arrays where they are (InterfaceWire.hpp): no copy of the state.
+  channel_->sendState(s, v);
   stateIds_ = state.ids;
   phase_ = Phase::AwaitForces;
 }
@@ -189,16 +190,16 @@ InterfaceForces Participant::readForces() {
     throw CouplingError("Participant '" + options_.name + "': readForces() is the solid's call");
   expectPhase(Phase::AwaitForces, "readForces()");
   noteExchange();
-  v1::Envelope e;
-  receiveInto(&e, v1::Envelope::kForces, "InterfaceForces", options_.timeoutSeconds);
-  InterfaceForces f;
-  fromMessage(e.forces(), f);
-  if (f.window != window_)
-    throw CouplingError("InterfaceForces from the coupler: window " + std::to_string(f.window) +
+  Received r;
+  receiveInto(&r, v1::Envelope::kForces, "InterfaceForces", options_.timeoutSeconds);
+  const auto& m = r.envelope.forces();
+  if (m.window() != window_)
+    throw CouplingError("InterfaceForces from the coupler: window " + std::to_string(m.window()) +
                         ", expected " + std::to_string(window_));
-  validate(f, stateIds_, "coupler");
+  const InterfaceForcesView v = r.forcesView();
+  validate(v, stateIds_, "coupler");  // checked in the frame, then copied out once
   phase_ = Phase::Stepping;
-  return f;
+  return r.toForces();
 }
 
 InterfaceState Participant::readState() {
@@ -206,14 +207,15 @@ InterfaceState Participant::readState() {
     throw CouplingError("Participant '" + options_.name + "': readState() is the fluid's call");
   expectPhase(Phase::WindowStart, "readState()");
   expectNoCheckpointDue("readState()");
-  v1::Envelope e;
-  receiveInto(&e, v1::Envelope::kState, "InterfaceState", options_.timeoutSeconds);
-  InterfaceState s;
-  fromMessage(e.state(), s);
-  if (s.window != window_)
-    throw CouplingError("InterfaceState from the coupler: window " + std::to_string(s.window) +
+  Received r;
+  receiveInto(&r, v1::Envelope::kState, "InterfaceState", options_.timeoutSeconds);
+  const auto& m = r.envelope.state();
+  if (m.window() != window_)
+    throw CouplingError("InterfaceState from the coupler: window " + std::to_string(m.window()) +
                         ", expected " + std::to_string(window_));
-  validate(s, "coupler");
+  const InterfaceStateView v = r.stateView();
+  validate(v, "coupler");  // checked in the frame, then copied out once
+  InterfaceState s = r.toState();
   stateIds_ = s.ids;
   phase_ = Phase::Stepping;
   return s;
@@ -223,16 +225,19 @@ void Participant::writeForces(const InterfaceForces& forces) {
   if (options_.role != Role::Fluid)
     throw CouplingError("Participant '" + options_.name + "': writeForces() is the fluid's call");
   expectPhase(Phase::WindowComplete, "writeForces()");
-  v1::Envelope e;
-  auto* m = e.mutable_forces();
-  toMessage(forces, *m);  // straight into the message, window and time then set (no copy of `forces`)
-  m->set_window(window_);
-  m->set_time(startTime_ + static_cast<double>(window_) * windowSize_);
-  validate(view(*m), stateIds_, std::string("local fluid (") + options_.name + ")");
+  BulkScalars s;
+  s.window = window_;
+  s.time = startTime_ + static_cast<double>(window_) * windowSize_;
+  s.reactionX = forces.reactionX;
+  s.reactionY = forces.reactionY;
+  InterfaceForcesView v = view(forces);
+  v.window = s.window;
+  v.time = s.time;
+  validate(v, stateIds_, std::string("local fluid (") + options_.name + ")");  // what is sent
   countCompute();
-  m->set_compute_s(sinceLast_.computeSeconds);
-  m->set_wait_s(sinceLast_.waitSeconds);
-  channel_->send(e);
+  s.computeSeconds = sinceLast_.computeSeconds;
+  s.waitSeconds = sinceLast_.waitSeconds;
+  channel_->sendForces(s, v);  // from the arrays where they are
   noteExchange();
   windowDone();
 }

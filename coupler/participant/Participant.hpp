@@ -111,9 +111,9 @@ class Participant {
  private:
   enum class Phase { Created, WindowStart, AwaitForces, Stepping, WindowComplete, Done };
   void expectPhase(Phase p, const char* call) const;
-  /// Receives the next message for us, answering Stop/Error with a PeerError.
-  /// Receives the next message for us (heartbeats extend the deadline; Stop/Error throw).
-  void receiveInto(void* envelope, int expectedBody, const char* what, double timeoutSeconds);
+  /// Receives the next message for us into `received` (a Received: Channel.hpp); heartbeats
+  /// extend the deadline, Stop and Error throw, another body than `expectedBody` throws.
+  void receiveInto(void* received, int expectedBody, const char* what, double timeoutSeconds);
   void windowDone();
   /// Adds the calling thread's CPU time since the last mark to the compute time; marks now.
   void countCompute();

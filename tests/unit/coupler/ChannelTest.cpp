@@ -72,8 +72,8 @@ TEST(Channel, ForwardKeepsTheBytesAndAppliesTheChanges) {
   ASSERT_TRUE(out);
   EXPECT_EQ(out->envelope.sequence(), 3u);  // the hub's count to the fluid, not the solid's 4
   ASSERT_TRUE(out->envelope.has_state());
-  InterfaceState got;
-  fromMessage(out->envelope.state(), got);
+  EXPECT_TRUE(out->bulk);  // a plain encoding with a merged tail is read in place
+  InterfaceState got = out->toState();
   EXPECT_TRUE(got.finalWindow);
   EXPECT_EQ(got.window, 7u);
   EXPECT_EQ(got.time, 0.25);

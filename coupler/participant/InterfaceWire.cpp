@@ -1,0 +1,261 @@
+#include "InterfaceWire.hpp"
+
+#include <google/protobuf/io/coded_stream.h>
+
+#include <bit>
+#include <climits>
+#include <cstring>
+
+#include "coupling.pb.h"
+
+namespace sphdem::coupling {
+namespace {
+
+using google::protobuf::io::CodedInputStream;
+using google::protobuf::io::CodedOutputStream;
+using Env = v1::Envelope;
+using State = v1::InterfaceState;
+using Forces = v1::InterfaceForces;
+
+// Protobuf wire types (the low three bits of a tag).
+constexpr std::uint32_t kVarint = 0, kFixed64 = 1, kLengthDelimited = 2;
+
+// Field numbers as plain ints (the generated constants are of a different enum per message).
+constexpr int kStateFinal = State::kFinalWindowFieldNumber;
+constexpr int kForcesFinal = Forces::kFinalWindowFieldNumber;
+constexpr int kWindow = State::kWindowFieldNumber, kTime = State::kTimeFieldNumber;
+constexpr int kIds = State::kIdsFieldNumber;
+constexpr int kCompute = State::kComputeSFieldNumber, kWait = State::kWaitSFieldNumber;
+static_assert(kWindow == static_cast<int>(Forces::kWindowFieldNumber) &&
+              kTime == static_cast<int>(Forces::kTimeFieldNumber) &&
+              kIds == static_cast<int>(Forces::kIdsFieldNumber) &&
+              kCompute == static_cast<int>(Forces::kComputeSFieldNumber) &&
+              kWait == static_cast<int>(Forces::kWaitSFieldNumber),
+              "both bodies number these fields alike, and are read and written alike");
+
+constexpr std::uint32_t tag(int field, std::uint32_t wireType) {
+  return (static_cast<std::uint32_t>(field) << 3) | wireType;
+}
+
+/// Decodes the packed varints in [p, end) as int64 ids. The count is the number of bytes
+/// without the continuation bit (one vectorised pass), so the ids are written in place. A
+/// plain byte loop: the library's out-of-line varint call per id cost more than the rest of
+/// the message's reading, and ids of one length (a solid's surface) predict its branches well
+/// (a branch-free 8-byte decoder, its steps chained through the length, was 2x slower on
+/// the benchmark's ids). False on a varint that runs past `end` or past 10 bytes, or whose
+/// 10th byte holds more than bit 63: left to protobuf to judge.
+bool readPackedIds(const std::uint8_t* p, const std::uint8_t* end, std::vector<std::int64_t>& ids) {
+  std::size_t count = 0;
+  for (const std::uint8_t* q = p; q < end; ++q) count += *q < 0x80;
+  if (p < end && end[-1] >= 0x80) return false;  // the last varint is cut off
+  ids.resize(count);
+  for (std::size_t k = 0; k < count; ++k) {
+    std::uint64_t v = 0;
+    for (int shift = 0;; shift += 7) {
+      const std::uint8_t b = *p++;  // in range: a byte < 0x80 ends every varint before `end`
+      if (shift == 63 && b > 1) return false;
+      v |= static_cast<std::uint64_t>(b & 0x7f) << shift;
+      if (b < 0x80) break;
+      if (shift == 63) return false;
+    }
+    ids[k] = static_cast<std::int64_t>(v);
+  }
+  return true;
+}
+
+double asDouble(std::uint64_t bits) { return std::bit_cast<double>(bits); }
+
+/// Where in `out` a body's double field goes (state: x..radius = 0..4; forces: fx, fy = 0, 1),
+/// or -1 if `field` is not one of that body's double arrays.
+int arraySlot(int body, int field) {
+  if (body == Env::kState && field >= State::kXFieldNumber && field <= State::kRadiusFieldNumber)
+    return field - State::kXFieldNumber;
+  if (body == Env::kForces && field >= Forces::kFxFieldNumber && field <= Forces::kFyFieldNumber)
+    return field - Forces::kFxFieldNumber;
+  return -1;
+}
+
+/// Reads one InterfaceState/InterfaceForces body (the stream limited to it) into `out`,
+/// merging with what an earlier part of the same body set. `seen` marks arrays already read.
+bool readBody(CodedInputStream& in, const std::uint8_t* base, int body, BulkMessage& out,
+              unsigned& seen) {
+  const bool state = body == Env::kState;
+  for (;;) {
+    if (in.BytesUntilLimit() == 0) return true;  // the body's end
+    // Decided before reading: a tag cut off by the limit may still consume its bytes.
+    const std::uint32_t t = in.ReadTag();
+    if (t == 0) return false;  // an invalid tag 0, or a tag cut off
+    const int field = static_cast<int>(t >> 3);
+    const std::uint32_t wire = t & 7;
+    std::uint64_t u = 0;
+    if (wire == kLengthDelimited) {
+      std::uint32_t length = 0;
+      if (!in.ReadVarint32(&length) || length > static_cast<std::uint32_t>(in.BytesUntilLimit()))
+        return false;
+      const std::uint8_t* p = base + in.CurrentPosition();
+      const int slot = arraySlot(body, field);
+      // Both bodies number their ids 3; a field read twice would be concatenated by protobuf.
+      const unsigned bit = 1u << (slot < 0 ? 5 : slot);
+      if (field == kIds && slot < 0) {
+        if ((seen & bit) || !readPackedIds(p, p + length, out.ids)) return false;
+      } else if (slot >= 0) {
+        if ((seen & bit) || length % 8 != 0) return false;
+        out.arrays[slot] = DoubleArray::atBytes(p, length / 8);
+      } else {
+        return false;  // an unknown field
+      }
+      seen |= bit;
+      if (!in.Skip(static_cast<int>(length))) return false;
+    } else if (wire == kVarint) {
+      if (!in.ReadVarint64(&u)) return false;
+      if (field == kWindow) out.scalars.window = u;
+      else if (field == (state ? kStateFinal : kForcesFinal))
+        out.scalars.finalWindow = u != 0;
+      else return false;
+    } else if (wire == kFixed64) {
+      if (!in.ReadLittleEndian64(&u)) return false;
+      const double v = asDouble(u);
+      if (field == kTime) out.scalars.time = v;
+      else if (field == kCompute) out.scalars.computeSeconds = v;
+      else if (field == kWait) out.scalars.waitSeconds = v;
+      else if (!state && field == Forces::kReactionXFieldNumber) out.scalars.reactionX = v;
+      else if (!state && field == Forces::kReactionYFieldNumber) out.scalars.reactionY = v;
+      else return false;
+    } else {
+      return false;  // unpacked arrays, groups, 32-bit fields: not ours
+    }
+  }
+}
+
+std::uint64_t bitsOf(double v) { return std::bit_cast<std::uint64_t>(v); }
+
+}  // namespace
+
+InterfaceStateView BulkMessage::stateView() const {
+  return {scalars.time, ids, arrays[0], arrays[1], arrays[2], arrays[3], arrays[4]};
+}
+
+InterfaceForcesView BulkMessage::forcesView() const {
+  return {scalars.window, scalars.time,      ids, arrays[0], arrays[1],
+          scalars.reactionX, scalars.reactionY};
+}
+
+bool readBulk(const void* data, std::size_t size, BulkMessage& out) {
+  if (size > static_cast<std::size_t>(INT_MAX)) return false;
+  const auto* base = static_cast<const std::uint8_t*>(data);
+  CodedInputStream in(base, static_cast<int>(size));
+  (void)in.PushLimit(static_cast<int>(size));
+  out = BulkMessage{};
+  unsigned seen = 0;
+  for (;;) {
+    if (in.BytesUntilLimit() == 0) return out.body != 0;  // the end; an Envelope needs a body here
+    const std::uint32_t t = in.ReadTag();
+    if (t == 0) return false;
+    const int field = static_cast<int>(t >> 3);
+    if (t == tag(Env::kProtocolVersionFieldNumber, kVarint)) {
+      if (!in.ReadVarint32(&out.protocolVersion)) return false;
+    } else if (t == tag(Env::kSequenceFieldNumber, kVarint)) {
+      if (!in.ReadVarint64(&out.sequence)) return false;
+    } else if ((field == Env::kStateFieldNumber || field == Env::kForcesFieldNumber) &&
+               (t & 7) == kLengthDelimited) {
+      const int body = field == Env::kStateFieldNumber ? Env::kState : Env::kForces;
+      if (out.body != 0 && out.body != body) return false;  // the oneof switched: rare, not ours
+      out.body = body;
+      std::uint32_t length = 0;
+      if (!in.ReadVarint32(&length) || length > static_cast<std::uint32_t>(in.BytesUntilLimit()))
+        return false;
+      const auto limit = in.PushLimit(static_cast<int>(length));
+      if (!readBody(in, base, body, out, seen)) return false;
+      in.PopLimit(limit);
+    } else {
+      return false;  // another body or an unknown field: the generated parser's job
+    }
+  }
+}
+
+BulkEncoder::BulkEncoder(std::uint32_t version, std::uint64_t sequence, const BulkScalars& scalars,
+                         const InterfaceStateView& state)
+    : version_(version), sequence_(sequence), scalars_(scalars), body_(Env::kState),
+      ids_(state.ids), arrays_{state.x, state.y, state.vx, state.vy, state.radius},
+      arrayCount_(5) {
+  measure();
+}
+
+BulkEncoder::BulkEncoder(std::uint32_t version, std::uint64_t sequence, const BulkScalars& scalars,
+                         const InterfaceForcesView& forces)
+    : version_(version), sequence_(sequence), scalars_(scalars), body_(Env::kForces),
+      ids_(forces.ids), arrays_{forces.fx, forces.fy}, arrayCount_(2) {
+  measure();
+}
+
+// Sizes as protobuf counts them: proto3 leaves out a zero scalar (a double whose bits are all
+// zero; -0.0 is written), false and an empty array; every tag here is one byte (fields < 16).
+void BulkEncoder::measure() {
+  idsBytes_ = 0;
+  for (std::int64_t id : ids_) idsBytes_ += CodedOutputStream::VarintSize64(static_cast<std::uint64_t>(id));
+  auto packed = [](std::size_t bytes) {
+    return bytes == 0 ? 0 : 1 + CodedOutputStream::VarintSize32(static_cast<std::uint32_t>(bytes)) + bytes;
+  };
+  std::size_t b = 0;
+  if (scalars_.window != 0) b += 1 + CodedOutputStream::VarintSize64(scalars_.window);
+  if (bitsOf(scalars_.time) != 0) b += 9;
+  b += packed(idsBytes_);
+  for (std::size_t k = 0; k < arrayCount_; ++k) b += packed(8 * arrays_[k].size());
+  if (body_ == Env::kForces) {
+    if (bitsOf(scalars_.reactionX) != 0) b += 9;
+    if (bitsOf(scalars_.reactionY) != 0) b += 9;
+  }
+  if (scalars_.finalWindow) b += 2;
+  if (bitsOf(scalars_.computeSeconds) != 0) b += 9;
+  if (bitsOf(scalars_.waitSeconds) != 0) b += 9;
+  bodyBytes_ = b;
+  size_ = (version_ != 0 ? 1 + CodedOutputStream::VarintSize32(version_) : 0) +
+          (sequence_ != 0 ? 1 + CodedOutputStream::VarintSize64(sequence_) : 0) + 1 +
+          CodedOutputStream::VarintSize32(static_cast<std::uint32_t>(bodyBytes_)) + bodyBytes_;
+}
+
+void BulkEncoder::write(void* out) const {
+  auto* p = static_cast<std::uint8_t*>(out);
+  auto varint = [&](int field, std::uint64_t v) {
+    p = CodedOutputStream::WriteTagToArray(tag(field, kVarint), p);
+    p = CodedOutputStream::WriteVarint64ToArray(v, p);
+  };
+  auto fixed = [&](int field, double v) {
+    if (bitsOf(v) == 0) return;
+    p = CodedOutputStream::WriteTagToArray(tag(field, kFixed64), p);
+    p = CodedOutputStream::WriteLittleEndian64ToArray(bitsOf(v), p);
+  };
+  auto head = [&](int field, std::size_t bytes) {
+    p = CodedOutputStream::WriteTagToArray(tag(field, kLengthDelimited), p);
+    p = CodedOutputStream::WriteVarint32ToArray(static_cast<std::uint32_t>(bytes), p);
+  };
+  const bool state = body_ == Env::kState;
+  if (version_ != 0) varint(Env::kProtocolVersionFieldNumber, version_);
+  if (sequence_ != 0) varint(Env::kSequenceFieldNumber, sequence_);
+  head(state ? Env::kStateFieldNumber : Env::kForcesFieldNumber, bodyBytes_);
+  if (scalars_.window != 0) varint(kWindow, scalars_.window);
+  fixed(kTime, scalars_.time);
+  if (idsBytes_ > 0) {
+    head(kIds, idsBytes_);
+    for (std::int64_t id : ids_)
+      p = CodedOutputStream::WriteVarint64ToArray(static_cast<std::uint64_t>(id), p);
+  }
+  const int first = state ? static_cast<int>(State::kXFieldNumber) : static_cast<int>(Forces::kFxFieldNumber);
+  for (std::size_t k = 0; k < arrayCount_; ++k) {
+    const std::size_t bytes = 8 * arrays_[k].size();
+    if (bytes == 0) continue;
+    head(first + static_cast<int>(k), bytes);
+    std::memcpy(p, arrays_[k].bytes(), bytes);  // the wire's doubles are the host's (LE)
+    p += bytes;
+  }
+  if (!state) {
+    fixed(Forces::kReactionXFieldNumber, scalars_.reactionX);
+    fixed(Forces::kReactionYFieldNumber, scalars_.reactionY);
+  }
+  if (scalars_.finalWindow)
+    varint(state ? kStateFinal : kForcesFinal, 1);
+  fixed(kCompute, scalars_.computeSeconds);
+  fixed(kWait, scalars_.waitSeconds);
+}
+
+}  // namespace sphdem::coupling

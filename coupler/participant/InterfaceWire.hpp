@@ -1,0 +1,80 @@
+#pragma once
+// The two bulk messages (an Envelope whose body is an InterfaceState or InterfaceForces) read
+// and written in place, in exactly protobuf's wire format (proto/coupling.proto).
+//
+// Why: through the generated classes every array is copied twice on each side (struct ->
+// RepeatedField -> bytes, bytes -> RepeatedField -> struct), and the coupler parses each array
+// only to check it (perf, 10 k-particle exchange: copies and the generated parse/serialize were
+// most of the coupled path's time over a raw round trip). Here a sender writes its arrays
+// straight into the frame, and a receiver checks them in the frame and copies them out once.
+//
+// Every other message, and any bulk message this reader does not recognise as a plain
+// encoding, goes through the generated classes: readBulk() returns false and the caller parses
+// the frame with protobuf, which then decides (and names) what is wrong with it.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "InterfaceData.hpp"
+
+namespace sphdem::coupling {
+
+/// The scalars of an InterfaceState or InterfaceForces body (proto3 defaults: zero, false).
+struct BulkScalars {
+  std::uint64_t window = 0;
+  double time = 0.0;
+  bool finalWindow = false;
+  double computeSeconds = 0.0, waitSeconds = 0.0;
+  double reactionX = 0.0, reactionY = 0.0;  // InterfaceForces only
+};
+
+/// An Envelope holding an InterfaceState or InterfaceForces, as read by readBulk().
+struct BulkMessage {
+  std::uint32_t protocolVersion = 0;
+  std::uint64_t sequence = 0;
+  int body = 0;  // v1::Envelope::kState or v1::Envelope::kForces
+  BulkScalars scalars;
+  std::vector<std::int64_t> ids;  // decoded (varints cannot be read in place)
+  // State: x, y, vx, vy, radius. Forces: fx, fy in the first two. Each points into the frame.
+  DoubleArray arrays[5];
+
+  InterfaceStateView stateView() const;
+  InterfaceForcesView forcesView() const;
+};
+
+/// Reads `size` bytes as an Envelope with an InterfaceState or InterfaceForces body, fields in
+/// any order and repeated as protobuf merges them (the coupler appends its own version,
+/// sequence and final_window to the bytes it forwards). Returns false, leaving `out` unspecified,
+/// for anything else: another body, an unknown field, an array sent unpacked or in two parts,
+/// both bodies, or bytes that are not valid protobuf. On true, `out` says what protobuf's
+/// parse of the same bytes says (the fuzz target fuzz_envelope checks this), its arrays
+/// pointing into `data`, which must outlive it.
+bool readBulk(const void* data, std::size_t size, BulkMessage& out);
+
+/// The Envelope {protocol_version, sequence, state or forces} that protobuf's SerializeToArray
+/// writes, byte for byte, written from the arrays where they are: the scalars come from
+/// `scalars` (the view's time and reactions are not used), the arrays from the view, which
+/// must be of equal length (validate()) and outlive the encoder.
+class BulkEncoder {
+ public:
+  BulkEncoder(std::uint32_t version, std::uint64_t sequence, const BulkScalars& scalars,
+              const InterfaceStateView& state);
+  BulkEncoder(std::uint32_t version, std::uint64_t sequence, const BulkScalars& scalars,
+              const InterfaceForcesView& forces);
+  std::size_t size() const { return size_; }
+  /// Writes exactly size() bytes at `out`.
+  void write(void* out) const;
+
+ private:
+  std::uint32_t version_;
+  std::uint64_t sequence_;
+  BulkScalars scalars_;
+  int body_;
+  std::span<const std::int64_t> ids_;
+  DoubleArray arrays_[5];
+  std::size_t arrayCount_ = 0;
+  std::size_t idsBytes_ = 0, bodyBytes_ = 0, size_ = 0;
+  void measure();
+};
+
+}  // namespace sphdem::coupling
