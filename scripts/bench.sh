@@ -2,7 +2,8 @@
 # The whole benchmark in one command: fluid (dam break), solid (bonded plate) and the coupling
 # exchange (real hub + participants vs a raw ZeroMQ relay of the same bytes), on 1 and 2
 # threads, with the machine and its load average. Prints one table and writes
-# OUT/bench.json (and OUT/fluid.json, solid.json, exchange.json, the raw outputs).
+# OUT/bench.json (and OUT/fluid.json, solid.json, exchange.json, exchange_one_cpu.json: the same
+# exchange with every thread on CPU 0, as run_coupled.sh places one-thread sides; the raw outputs).
 #
 #   scripts/bench.sh [--build DIR] [--out DIR] [--threads 1,2] [--only fluid,solid,exchange]
 #                    [--fluid-sizes 20000,80000,320000,1300000] [--fluid-particle-steps 2e7]
@@ -86,7 +87,7 @@ run_part() {  # name, command...
   wall[$name]=$((SECONDS - t0))
   load_after[$name]=$(loadavg)
 }
-rm -f "$out/fluid.json" "$out/solid.json" "$out/exchange.json"
+rm -f "$out/fluid.json" "$out/solid.json" "$out/exchange.json" "$out/exchange_one_cpu.json"
 if wants fluid; then
   run_part fluid "${BENCH_FLUID:-$build/fluid_sph/bench_fluid}" --sizes "$fluid_sizes" \
     --threads "$threads" --particle-steps "$fluid_ps" --json "$out/fluid.json"
@@ -98,11 +99,14 @@ fi
 if wants exchange; then
   run_part exchange "$build/coupler/bench_exchange" --sizes "$exchange_sizes" \
     --repeats "$exchange_repeats" --json "$out/exchange.json"
+  # Again with the hub and both sides on one CPU, as run_coupled.sh runs one-thread sides.
+  run_part exchange_one_cpu "$build/coupler/bench_exchange" --sizes "$exchange_sizes" \
+    --repeats "$exchange_repeats" --cpu 0 --codec false --json "$out/exchange_one_cpu.json"
 fi
 
 # One JSON and one table.
 loads=""
-for p in fluid solid exchange; do
+for p in fluid solid exchange exchange_one_cpu; do
   [ -n "${wall[$p]:-}" ] || continue
   loads+="$p|${load_before[$p]}|${load_after[$p]}|${wall[$p]};"
 done
@@ -121,6 +125,7 @@ def load(name):
     p = os.path.join(out, name + ".json")
     return json.load(open(p)) if os.path.exists(p) else None
 fluid, solid, exch = load("fluid"), load("solid"), load("exchange")
+exch1 = load("exchange_one_cpu")
 doc = {
     "machine": {"cpu": cpu, "cores": int(cores), "kernel": platform.release(),
                 "load_average_end": floats(load_end)},
@@ -151,6 +156,8 @@ if solid:
 if exch:
     doc["exchange"] = exch["results"]
     doc["exchange_target_ratio"] = 1.5
+if exch1:
+    doc["exchange_one_cpu"] = exch1["results"]
 json.dump(doc, open(os.path.join(out, "bench.json"), "w"), indent=1)
 
 def fmt(v, spec):
@@ -176,12 +183,14 @@ if solid:
               f"{r['particle_steps_per_s']:13.3e} {r['speedup']:7.2f} "
               f"{r['bond_updates_per_s']:11.3e} {r['neighbours']:10.2f} "
               f"{r['bytes_per_particle']:10.0f}")
-if exch:
-    print(f"\ncoupling exchange per window, zero compute (best of {exch['repeats']} blocks;"
+for title, ex in (("", exch), (", everything on CPU 0 as run_coupled.sh runs one-thread sides", exch1)):
+    if not ex:
+        continue
+    print(f"\ncoupling exchange per window, zero compute{title} (best of {ex['repeats']} blocks;"
           " target coupled/raw <= 1.5)")
     print(f"{'interface':>10s} {'state B':>10s} {'forces B':>9s} {'raw med':>10s} {'raw p90':>10s}"
           f" {'coupled med':>12s} {'coupled p90':>12s} {'ratio':>6s} {'ratio90':>7s}")
-    for r in exch["results"]:
+    for r in ex["results"]:
         us = lambda x: f"{1e6 * x:8.1f}us"
         print(f"{r['interface_particles']:10d} {r['state_bytes']:10d} {r['forces_bytes']:9d} "
               f"{us(r['raw']['median_s']):>10s} {us(r['raw']['p90_s']):>10s} "

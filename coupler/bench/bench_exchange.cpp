@@ -13,15 +13,21 @@
 // Per size, raw and coupled blocks alternate --repeats times; each block's windows after
 // --warmup give a median and a p90; the block with the lowest median is reported for each
 // (the machine may be shared: the best block is the least disturbed one).
-//   bench_exchange [--sizes 100,1000,10000,100000] [--windows 0] [--repeats 3] [--json F]
+// With --cpu K every thread runs on CPU K, as run_coupled.sh places the three processes when each
+// runs one thread (the serial scheme runs one side at a time).
+//   bench_exchange [--sizes 100,1000,10000,100000] [--windows 0] [--repeats 3] [--cpu K] [--json F]
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <malloc.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <future>
@@ -31,6 +37,7 @@
 #include <zmq.hpp>
 
 #include "Coupler.hpp"
+#include "InterfaceWire.hpp"
 #include "Messages.hpp"
 #include "Participant.hpp"
 #include "Protocol.hpp"
@@ -278,38 +285,42 @@ Codec measureCodec(const InterfaceState& state, const InterfaceForces& forces) {
   Codec c;
   const std::size_t n = state.size();
   std::string buf;
-  // Encode as Channel::send does: the struct into an Envelope, the Envelope into bytes.
+  BulkScalars scalars;
+  scalars.window = 1;
+  scalars.time = 0.5;
+  // Encode as Channel::sendState does: the arrays where they are, straight into the bytes.
   c.encodeState = bestTime(
       [&] {
-        v1::Envelope e;
-        toMessage(state, *e.mutable_state());
-        e.SerializeToString(&buf);
+        BulkEncoder e(kProtocolVersion, 1000000, scalars, view(state));
+        buf.resize(e.size());
+        e.write(buf.data());
       },
       n);
   const std::string stateWire = buf;
+  // Decode as Channel::receive and Participant::readState do: read in place, copy out once.
   c.decodeState = bestTime(
       [&] {
-        v1::Envelope e;
-        e.ParseFromArray(stateWire.data(), static_cast<int>(stateWire.size()));
+        BulkMessage b;
+        if (!readBulk(stateWire.data(), stateWire.size(), b)) std::abort();
         InterfaceState s;
-        fromMessage(e.state(), s);
+        copyArrays(b.stateView(), s);
       },
       n);
   c.validateState = bestTime([&] { validate(state, "bench"); }, n);
   c.encodeForces = bestTime(
       [&] {
-        v1::Envelope e;
-        toMessage(forces, *e.mutable_forces());
-        e.SerializeToString(&buf);
+        BulkEncoder e(kProtocolVersion, 1000000, scalars, view(forces));
+        buf.resize(e.size());
+        e.write(buf.data());
       },
       n);
   const std::string forcesWire = buf;
   c.decodeForces = bestTime(
       [&] {
-        v1::Envelope e;
-        e.ParseFromArray(forcesWire.data(), static_cast<int>(forcesWire.size()));
+        BulkMessage b;
+        if (!readBulk(forcesWire.data(), forcesWire.size(), b)) std::abort();
         InterfaceForces f;
-        fromMessage(e.forces(), f);
+        copyArrays(b.forcesView(), f);
       },
       n);
   c.validateForces = bestTime([&] { validate(forces, state.ids, "bench"); }, n);
@@ -370,11 +381,31 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", timeout, "Coupling deadline [s]");
   app.add_option("--codec", codec, "Also time encode/decode/validate alone (true/false)");
   app.add_flag("--codec-only", codecOnly, "Only the one-thread codec figures (for profiling)");
+  int cpu = -1;
+  app.add_option("--cpu", cpu,
+                 "Run every thread on this one CPU, as run_coupled.sh places the three processes "
+                 "when each runs one thread (default: wherever the kernel puts them)");
+  std::string only;
+  app.add_option("--only", only, "Run only the raw or only the coupled blocks (for profiling)")
+      ->check(CLI::IsMember({"raw", "coupled"}));
   app.add_option("--dir", dir, "Directory for the ipc endpoints (default: a fresh temp dir)");
   app.add_option("--json", json, "Also write the results as JSON here");
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::warn);  // the coupler's connection lines
+  // The heap policy every Channel sets when it is made (Channel.cpp, keepFreedMemory), set
+  // first so that --codec-only, which makes no Channel, measures under it too.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
 
+  if (cpu >= 0) {  // before any thread: they all inherit it
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cpu, &set);
+    if (sched_setaffinity(0, sizeof set, &set) != 0) {
+      std::fprintf(stderr, "bench_exchange: cannot run on CPU %d: %s\n", cpu, std::strerror(errno));
+      return 2;
+    }
+  }
   namespace fs = std::filesystem;
   const bool ownDir = dir.empty();
   const fs::path base = ownDir ? fs::temp_directory_path() /
@@ -409,9 +440,11 @@ int main(int argc, char** argv) {
       const std::string rawEp = "ipc://" + (base / ("raw" + std::to_string(block) + ".ipc")).string();
       const std::string cpEp = "ipc://" + (base / ("cp" + std::to_string(block) + ".ipc")).string();
       ++block;
-      auto raw = rawBlock(rawEp, stateBytes, forcesBytes, total);
+      auto raw = only == "coupled" ? std::vector<double>(total, 1.0)
+                                   : rawBlock(rawEp, stateBytes, forcesBytes, total);
       raw.erase(raw.begin(), raw.begin() + static_cast<std::ptrdiff_t>(warmup));
-      auto cp = coupledBlock(cpEp, state, forces, total, timeout);
+      auto cp = only == "raw" ? std::vector<double>(total, 1.0)
+                              : coupledBlock(cpEp, state, forces, total, timeout);
       cp.erase(cp.begin(), cp.begin() + static_cast<std::ptrdiff_t>(std::min(warmup, cp.size())));
       const Stats sr = statsOf(raw), sc = statsOf(cp);
       r.rawMedians.push_back(sr.median);
@@ -431,8 +464,8 @@ int main(int argc, char** argv) {
     results.push_back(r);
   }
   if (codec) {
-    std::printf("\none thread, per call [us]: encode = struct -> Envelope -> bytes, decode = bytes"
-                " -> Envelope -> struct\n%10s %12s %12s %12s %12s %12s %12s\n",
+    std::printf("\none thread, per call [us]: encode = struct -> bytes (BulkEncoder), decode = bytes"
+                " -> struct (readBulk, copyArrays)\n%10s %12s %12s %12s %12s %12s %12s\n",
                 "particles", "enc_state", "dec_state", "valid_state", "enc_forces",
                 "dec_forces", "valid_forces");
     for (const auto& r : results)
@@ -447,7 +480,7 @@ int main(int argc, char** argv) {
 
   if (!json.empty()) {
     std::ofstream out(json);
-    out << "{\"benchmark\": \"exchange\", \"repeats\": " << std::max(1, repeats)
+    out << "{\"benchmark\": \"exchange\", \"cpu\": " << cpu << ", \"repeats\": " << std::max(1, repeats)
         << ", \"warmup_windows\": " << warmup << ", \"load_average_before\": " << loadBefore
         << ", \"load_average_after\": " << loadAfter << ",\n \"results\": [\n";
     for (std::size_t k = 0; k < results.size(); ++k) {

@@ -25,6 +25,7 @@ class BenchExchangeSmoke(unittest.TestCase):
             doc = json.load(open(out))
             # The ipc endpoints lived in a temporary directory of their own, removed at the end.
         self.assertEqual(doc["benchmark"], "exchange")
+        self.assertEqual(doc["cpu"], -1)  # no --cpu: not pinned
         self.assertEqual(len(doc["load_average_before"]), 3)
         rows = doc["results"]
         self.assertEqual([r["interface_particles"] for r in rows], [10, 300])
@@ -48,6 +49,21 @@ class BenchExchangeSmoke(unittest.TestCase):
         small, big = rows
         self.assertGreaterEqual(big["state_bytes"] - small["state_bytes"], 290 * 5 * 8)
         self.assertGreaterEqual(big["forces_bytes"] - small["forces_bytes"], 290 * 2 * 8)
+
+    def test_one_cpu_runs_every_thread_there(self):
+        exe = os.environ["BENCH_EXCHANGE"]
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "exchange.json")
+            run([exe, "--sizes", "10", "--windows", "10", "--warmup", "1", "--repeats", "1",
+                 "--cpu", "0", "--codec", "false", "--json", out])
+            doc = json.load(open(out))
+        self.assertEqual(doc["cpu"], 0)
+        self.assertEqual(doc["results"][0]["coupled"]["samples"], 10)
+        # A CPU that does not exist is refused with a message, not ignored.
+        p = subprocess.run([exe, "--sizes", "10", "--cpu", "4095"], capture_output=True, text=True,
+                           timeout=60)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("cannot run on CPU 4095", p.stderr)
 
 
 class BenchSolidSmoke(unittest.TestCase):
