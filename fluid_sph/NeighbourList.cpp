@@ -263,10 +263,10 @@ void NeighbourList::prepare(const ParticleSet& ps, bool wallLists, int threads) 
   if (segments_.size() < nt) segments_.resize(nt);
 }
 
-// The stable counting sort of neighbours::CellGrid::buildParallel (each thread bins a
-// contiguous range into its own counts over the cells its points touch; within a cell thread
-// t's points follow thread t-1's), with the copies in cell order written by the scatter
-// itself (one pass less). Same cells, same order for any team.
+// neighbours::CellGrid::build's stable counting sort on the team of the step's one parallel
+// region (each thread bins a contiguous range into its own counts over the cells its points
+// touch; within a cell thread t's points follow thread t-1's), with the copies in cell order
+// written by the scatter itself (one pass less). Same cells, same order for any team.
 void NeighbourList::bin(const ParticleSet& ps, double radius) {
   const std::size_t n = n_;
   if (n == 0) return;

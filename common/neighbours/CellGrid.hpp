@@ -3,8 +3,6 @@
 // build() bins the points by a stable counting sort, so the order inside a cell is increasing
 // index and every loop over neighbours is deterministic. Buffers are reused between builds:
 // no allocation once the sizes have been reached.
-#include <omp.h>
-
 #include <algorithm>
 #include <cassert>
 #include <climits>
@@ -50,80 +48,6 @@ class CellGrid {
     for (std::size_t i = 0; i < n; ++i)
       sorted_[static_cast<std::size_t>(cursor_[static_cast<std::size_t>(cellOf_[i])]++)] =
           static_cast<std::int32_t>(i);
-  }
-
-  /// build() on the OpenMP threads (call it outside a parallel region), with the same result:
-  /// each thread bins a contiguous range of points into its own counts over the cells its
-  /// points touch, and within a cell thread t's points follow thread t-1's, as in the serial
-  /// stable sort. (fluid_sph: the serial build was ~5 % of a one-thread step, all of it
-  /// serial on two.) Buffers are reused: no allocation once the sizes have been reached.
-  void buildParallel(std::span<const double> x, std::span<const double> y, double cellSize) {
-    const std::size_t n = x.size();
-    const int threads = omp_get_max_threads();
-    if (n < 4096 || threads == 1) {
-      build(x, y, cellSize);
-      return;
-    }
-    assert(x.size() == y.size() && cellSize > 0);
-    cellSize_ = cellSize;
-    double xmin = x[0], xmax = x[0], ymin = y[0], ymax = y[0];
-#pragma omp parallel for schedule(static) reduction(min : xmin, ymin) reduction(max : xmax, ymax)
-    for (std::size_t i = 0; i < n; ++i) {
-      xmin = std::min(xmin, x[i]), xmax = std::max(xmax, x[i]);
-      ymin = std::min(ymin, y[i]), ymax = std::max(ymax, y[i]);
-    }
-    x0_ = xmin;
-    y0_ = ymin;
-    nx_ = static_cast<int>((xmax - x0_) / cellSize) + 1;
-    ny_ = static_cast<int>((ymax - y0_) / cellSize) + 1;
-    const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
-    cellStart_.assign(cells + 1, 0);
-    cellOf_.resize(n);
-    sorted_.resize(n);
-    counts_.resize(static_cast<std::size_t>(threads));
-    cursors_.resize(static_cast<std::size_t>(threads));
-    first_.assign(static_cast<std::size_t>(threads), 0);
-#pragma omp parallel num_threads(threads)
-    {
-      const auto t = static_cast<std::size_t>(omp_get_thread_num());
-      const auto nt = static_cast<std::size_t>(omp_get_num_threads());
-      const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
-      int cmin = INT_MAX, cmax = -1;
-      for (std::size_t i = lo; i < hi; ++i) {
-        const int c = cellIndex(x[i], y[i]);
-        cellOf_[i] = c;
-        cmin = std::min(cmin, c), cmax = std::max(cmax, c);
-      }
-      if (cmax < 0) cmin = 0;
-      std::vector<std::int32_t>& count = counts_[t];
-      count.assign(static_cast<std::size_t>(cmax - cmin + 1), 0);
-      for (std::size_t i = lo; i < hi; ++i) ++count[static_cast<std::size_t>(cellOf_[i] - cmin)];
-      first_[t] = cmin;
-#pragma omp barrier
-#pragma omp single
-      {
-        for (std::size_t u = 0; u < nt; ++u)
-          for (std::size_t k = 0; k < counts_[u].size(); ++k)
-            cellStart_[static_cast<std::size_t>(first_[u]) + k + 1] += counts_[u][k];
-        for (std::size_t c = 0; c < cells; ++c) cellStart_[c + 1] += cellStart_[c];
-      }
-      // Where thread t's first point of each of its cells goes: after the threads before it.
-      std::vector<std::int32_t>& cursor = cursors_[t];
-      cursor.resize(count.size());
-      for (std::size_t k = 0; k < count.size(); ++k) {
-        const int c = cmin + static_cast<int>(k);
-        std::int32_t at = cellStart_[static_cast<std::size_t>(c)];
-        for (std::size_t u = 0; u < t; ++u) {
-          const int ku = c - first_[u];
-          if (ku >= 0 && static_cast<std::size_t>(ku) < counts_[u].size())
-            at += counts_[u][static_cast<std::size_t>(ku)];
-        }
-        cursor[k] = at;
-      }
-      for (std::size_t i = lo; i < hi; ++i)
-        sorted_[static_cast<std::size_t>(cursor[static_cast<std::size_t>(cellOf_[i] - cmin)]++)] =
-            static_cast<std::int32_t>(i);
-    }
   }
 
   /// Calls f(j) for every point j in the 3x3 block of cells around point i (i itself included).
@@ -176,11 +100,8 @@ class CellGrid {
   std::span<const std::int32_t> cellOrder() const { return sorted_; }
   /// Bytes held by the grid's buffers (their capacities).
   std::size_t memoryBytes() const {
-    std::size_t bytes = sizeof(std::int32_t) * (cellStart_.capacity() + cursor_.capacity() +
-                                                cellOf_.capacity() + sorted_.capacity());
-    for (const auto* per : {&counts_, &cursors_})
-      for (const auto& v : *per) bytes += sizeof(std::int32_t) * v.capacity();
-    return bytes;
+    return sizeof(std::int32_t) * (cellStart_.capacity() + cursor_.capacity() +
+                                   cellOf_.capacity() + sorted_.capacity());
   }
   int cellsX() const { return nx_; }
   int cellsY() const { return ny_; }
@@ -197,9 +118,6 @@ class CellGrid {
   std::vector<std::int32_t> cursor_;
   std::vector<std::int32_t> cellOf_;
   std::vector<std::int32_t> sorted_;
-  // buildParallel: per thread, its counts over cells first_[t]... and its insertion cursors.
-  std::vector<std::vector<std::int32_t>> counts_, cursors_;
-  std::vector<int> first_;
 };
 
 }  // namespace sphdem::neighbours
