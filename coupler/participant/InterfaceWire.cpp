@@ -37,26 +37,44 @@ constexpr std::uint32_t tag(int field, std::uint32_t wireType) {
   return (static_cast<std::uint32_t>(field) << 3) | wireType;
 }
 
+/// One varint byte by byte, at most 10 bytes: false if its 10th byte holds more than bit 63
+/// (left to protobuf to judge). The caller knows a byte < 0x80 ends it before the field's end.
+bool readLongVarint(const std::uint8_t*& p, std::uint64_t& value) {
+  value = 0;
+  for (int shift = 0;; shift += 7) {
+    const std::uint8_t b = *p++;
+    if (shift == 63 && b > 1) return false;
+    value |= static_cast<std::uint64_t>(b & 0x7f) << shift;
+    if (b < 0x80) return true;
+    if (shift == 63) return false;
+  }
+}
+
 /// Decodes the packed varints in [p, end) as int64 ids. The count is the number of bytes
-/// without the continuation bit (one vectorised pass), so the ids are written in place. A
-/// plain byte loop: the library's out-of-line varint call per id cost more than the rest of
-/// the message's reading, and ids of one length (a solid's surface) predict its branches well
-/// (a branch-free 8-byte decoder, its steps chained through the length, was 2x slower on
-/// the benchmark's ids). False on a varint that runs past `end` or past 10 bytes, or whose
-/// 10th byte holds more than bit 63: left to protobuf to judge.
+/// without the continuation bit (one vectorised pass), so the ids are written in place. The
+/// one- to three-byte ids of a solid's surface (up to 2 million particles) take an unrolled
+/// path whose branches, the same for every id of one length, predict well; perf, 10 k-particle
+/// exchange: the library's out-of-line varint call per id, then a byte loop, were the largest
+/// cost of reading a message. False on a varint cut off by `end` or invalid (see above).
 bool readPackedIds(const std::uint8_t* p, const std::uint8_t* end, std::vector<std::int64_t>& ids) {
   std::size_t count = 0;
   for (const std::uint8_t* q = p; q < end; ++q) count += *q < 0x80;
   if (p < end && end[-1] >= 0x80) return false;  // the last varint is cut off
   ids.resize(count);
+  // Reads past p[0] are in range: a byte >= 0x80 is never the last one (checked above).
   for (std::size_t k = 0; k < count; ++k) {
-    std::uint64_t v = 0;
-    for (int shift = 0;; shift += 7) {
-      const std::uint8_t b = *p++;  // in range: a byte < 0x80 ends every varint before `end`
-      if (shift == 63 && b > 1) return false;
-      v |= static_cast<std::uint64_t>(b & 0x7f) << shift;
-      if (b < 0x80) break;
-      if (shift == 63) return false;
+    std::uint64_t v = p[0];
+    if (v < 0x80) {
+      p += 1;
+    } else if (p[1] < 0x80) {
+      v = (v & 0x7f) | static_cast<std::uint64_t>(p[1]) << 7;
+      p += 2;
+    } else if (p[2] < 0x80) {
+      v = (v & 0x7f) | static_cast<std::uint64_t>(p[1] & 0x7f) << 7 |
+          static_cast<std::uint64_t>(p[2]) << 14;
+      p += 3;
+    } else if (!readLongVarint(p, v)) {
+      return false;
     }
     ids[k] = static_cast<std::int64_t>(v);
   }
