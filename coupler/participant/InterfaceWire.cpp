@@ -81,6 +81,16 @@ bool readPackedIds(const std::uint8_t* p, const std::uint8_t* end, std::vector<s
   return true;
 }
 
+/// A length prefix as protobuf reads one: at most 5 bytes, less than 2 GiB, and within the
+/// bytes left (CodedInputStream::ReadVarint32 would take 10 bytes and drop the high bits).
+bool readLength(CodedInputStream& in, std::uint32_t& length) {
+  const int start = in.CurrentPosition();
+  std::uint64_t v = 0;
+  if (!in.ReadVarint64(&v) || in.CurrentPosition() - start > 5 || v > INT_MAX) return false;
+  length = static_cast<std::uint32_t>(v);
+  return length <= static_cast<std::uint32_t>(in.BytesUntilLimit());
+}
+
 double asDouble(std::uint64_t bits) { return std::bit_cast<double>(bits); }
 
 /// Where in `out` a body's double field goes (state: x..radius = 0..4; forces: fx, fy = 0, 1),
@@ -108,8 +118,7 @@ bool readBody(CodedInputStream& in, const std::uint8_t* base, int body, BulkMess
     std::uint64_t u = 0;
     if (wire == kLengthDelimited) {
       std::uint32_t length = 0;
-      if (!in.ReadVarint32(&length) || length > static_cast<std::uint32_t>(in.BytesUntilLimit()))
-        return false;
+      if (!readLength(in, length)) return false;
       const std::uint8_t* p = base + in.CurrentPosition();
       const int slot = arraySlot(body, field);
       // Both bodies number their ids 3; a field read twice would be concatenated by protobuf.
@@ -180,8 +189,7 @@ bool readBulk(const void* data, std::size_t size, BulkMessage& out) {
       if (out.body != 0 && out.body != body) return false;  // the oneof switched: rare, not ours
       out.body = body;
       std::uint32_t length = 0;
-      if (!in.ReadVarint32(&length) || length > static_cast<std::uint32_t>(in.BytesUntilLimit()))
-        return false;
+      if (!readLength(in, length)) return false;
       const auto limit = in.PushLimit(static_cast<int>(length));
       if (!readBody(in, base, body, out, seen)) return false;
       in.PopLimit(limit);

@@ -243,6 +243,10 @@ TEST(InterfaceWire, ReaderLeavesWhatItDoesNotKnowToProtobuf) {
   // A tag cut off by the end of its body (the fuzzer's first finding: the cut-off read
   // consumed the byte, and the body then looked complete).
   EXPECT_TRUE(refused(std::string("\x62\x01\xf1", 3)));
+  // A length prefix of 6 bytes (zero, over-long): protobuf takes at most 5.
+  const std::string overlong("\x62\x80\x80\x80\x80\x80\x00", 7);
+  EXPECT_FALSE(v1::Envelope().ParseFromString(overlong));
+  EXPECT_TRUE(refused(overlong));
 }
 
 TEST(InterfaceWire, AnyBytesItAcceptsProtobufReadsAlike) {
