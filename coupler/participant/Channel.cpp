@@ -116,27 +116,26 @@ void refuseOversize(std::size_t size, const std::string& who) {
                         " bytes, more than the limit of " + sizeText(kMaxMessageBytes));
 }
 
+template <class Body>
+void setCommonScalars(const BulkScalars& s, Body& m) {
+  m.set_window(s.window);
+  m.set_time(s.time);
+  m.set_final_window(s.finalWindow);
+  m.set_compute_s(s.computeSeconds);
+  m.set_wait_s(s.waitSeconds);
+}
+
 /// The scalars of a bulk message read in place, set on `e` (its arrays stay in the frame).
 void setScalars(const BulkMessage& b, v1::Envelope& e) {
   e.set_protocol_version(b.protocolVersion);
   e.set_sequence(b.sequence);
-  const BulkScalars& s = b.scalars;
   if (b.body == v1::Envelope::kState) {
-    auto* m = e.mutable_state();
-    m->set_window(s.window);
-    m->set_time(s.time);
-    m->set_final_window(s.finalWindow);
-    m->set_compute_s(s.computeSeconds);
-    m->set_wait_s(s.waitSeconds);
+    setCommonScalars(b.scalars, *e.mutable_state());
   } else {
     auto* m = e.mutable_forces();
-    m->set_window(s.window);
-    m->set_time(s.time);
-    m->set_reaction_x(s.reactionX);
-    m->set_reaction_y(s.reactionY);
-    m->set_final_window(s.finalWindow);
-    m->set_compute_s(s.computeSeconds);
-    m->set_wait_s(s.waitSeconds);
+    setCommonScalars(b.scalars, *m);
+    m->set_reaction_x(b.scalars.reactionX);
+    m->set_reaction_y(b.scalars.reactionY);
   }
 }
 
@@ -150,23 +149,23 @@ InterfaceForcesView Received::forcesView() const {
 }
 
 InterfaceState Received::toState() const {
-  const auto& m = envelope.state();
+  const BulkScalars sc = scalarsOf(envelope.state());
   InterfaceState s;
-  s.window = m.window();
-  s.time = m.time();
-  s.finalWindow = m.final_window();
+  s.window = sc.window;
+  s.time = sc.time;
+  s.finalWindow = sc.finalWindow;
   copyArrays(stateView(), s);
   return s;
 }
 
 InterfaceForces Received::toForces() const {
-  const auto& m = envelope.forces();
+  const BulkScalars sc = scalarsOf(envelope.forces());
   InterfaceForces f;
-  f.window = m.window();
-  f.time = m.time();
-  f.reactionX = m.reaction_x();
-  f.reactionY = m.reaction_y();
-  f.finalWindow = m.final_window();
+  f.window = sc.window;
+  f.time = sc.time;
+  f.finalWindow = sc.finalWindow;
+  f.reactionX = sc.reactionX;
+  f.reactionY = sc.reactionY;
   copyArrays(forcesView(), f);
   return f;
 }

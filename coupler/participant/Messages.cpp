@@ -75,7 +75,10 @@ InterfaceForcesView view(const v1::InterfaceForces& m) {
           m.reaction_y()};
 }
 
-BulkScalars scalarsOf(const v1::InterfaceState& m) {
+namespace {
+// The scalars both bodies have, under the same names.
+template <class Body>
+BulkScalars commonScalars(const Body& m) {
   BulkScalars s;
   s.window = m.window();
   s.time = m.time();
@@ -84,14 +87,12 @@ BulkScalars scalarsOf(const v1::InterfaceState& m) {
   s.waitSeconds = m.wait_s();
   return s;
 }
+}  // namespace
+
+BulkScalars scalarsOf(const v1::InterfaceState& m) { return commonScalars(m); }
 
 BulkScalars scalarsOf(const v1::InterfaceForces& m) {
-  BulkScalars s;
-  s.window = m.window();
-  s.time = m.time();
-  s.finalWindow = m.final_window();
-  s.computeSeconds = m.compute_s();
-  s.waitSeconds = m.wait_s();
+  BulkScalars s = commonScalars(m);
   s.reactionX = m.reaction_x();
   s.reactionY = m.reaction_y();
   return s;
