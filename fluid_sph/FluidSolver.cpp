@@ -216,7 +216,8 @@ void FluidSolver::step(double dt) {
     const bool extrapolated = params_.boundaryPressure == "extrapolated";
     nextPack_.resize(n);
     pOverRho2_.resize(n, 0.0);
-    list_.prepare(ps_, extrapolated, omp_get_max_threads());
+    // Not a sort step, not after a structure move: the kinds are where the last step had them.
+    list_.prepare(ps_, extrapolated, omp_get_max_threads(), /*kindsMoved=*/false);
     sizeForces();
     const double radius = asKernel(kernel_).support();
     const std::size_t ranges = list_.threadBounds().size() - 1;

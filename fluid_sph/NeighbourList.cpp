@@ -222,9 +222,14 @@ void NeighbourList::build(const ParticleSet& ps, double radius, bool wallLists) 
   finish();
 }
 
-void NeighbourList::prepare(const ParticleSet& ps, bool wallLists, int threads) {
+void NeighbourList::prepare(const ParticleSet& ps, bool wallLists, int threads, bool kindsMoved) {
   const std::size_t n = ps.size();
   const std::int32_t* kind = ps.kind.data();
+  // The split is a serial pass over every particle: with 2 threads at 20k particles it was
+  // ~0.9 % of the samples, run while the other thread waited (perf).
+  const bool keepSplit = !kindsMoved && n == n_ && wallLists == wallLists_ && threads == threads_ &&
+                         bounds_.size() == static_cast<std::size_t>(threads) + 1 &&
+                         bounds_.back() == n;
   n_ = n;
   kind_ = kind;
   wallLists_ = wallLists;
@@ -246,6 +251,10 @@ void NeighbourList::prepare(const ParticleSet& ps, bool wallLists, int threads) 
   auto listed = [&](std::size_t i) {
     return kind[i] == kFluid || (wallLists || kind[i] != kBoundary);
   };
+  if (keepSplit) {
+    if (segments_.size() < nt) segments_.resize(nt);
+    return;
+  }
   // Contiguous ranges of particles per thread, each with the same number of listed particles
   // (the walls, listed or not, are bunched in cell order and would unbalance a plain split).
   long long total = 0;

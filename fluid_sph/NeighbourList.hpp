@@ -27,8 +27,11 @@ class NeighbourList {
   // The rebuild in phases, so that FluidSolver::step runs it inside its one parallel region
   // (fork/join and barriers cost futex round trips; see fluid_sph/README.md, Performance).
   /// Serial, outside any region: sizes the buffers for ps and splits the particles into
-  /// `threads` contiguous list ranges.
-  void prepare(const ParticleSet& ps, bool wallLists, int threads);
+  /// `threads` contiguous list ranges. With `kindsMoved` false the caller promises that no
+  /// particle changed kind or place in the arrays since the last prepare(), and the last split
+  /// is kept when the count, thread count and wallLists are the same (the split only balances
+  /// the threads: any split gives the same numbers).
+  void prepare(const ParticleSet& ps, bool wallLists, int threads, bool kindsMoved = true);
   /// Orphaned: every thread of a region, or one thread outside any. Bins the particles into
   /// cells of side `radius` (the cell order of neighbours::CellGrid::build: row-major cells,
   /// increasing index within a cell) and copies the positions in cell order; ends with a
