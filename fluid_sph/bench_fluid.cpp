@@ -5,9 +5,11 @@
 // the particle count: not the resident set), and particle-steps per CPU second (all threads'
 // CPU time). --checksum also prints a hash of the final state
 // (positions, velocities, densities, pressures in id order): a change that keeps the physics
-// bit for bit keeps it.
+// bit for bit keeps it. With --repeats R each point is run R times on a fresh solver (the
+// thread counts alternating, so each meets the machine's slow and fast phases alike) and the
+// fastest run is reported: on a shared VM a single run of a point varied by 25 % and more.
 //   bench_fluid [--sizes 20000,80000,320000,1300000] [--particle-steps 2e7] [--threads 1,2]
-//               [--json F] [--checksum]
+//               [--repeats 1] [--json F] [--checksum]
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
@@ -18,6 +20,8 @@
 #include <cstring>
 #include <ctime>
 #include <numeric>
+#include <string>
+#include <vector>
 #include <fstream>
 
 #include "fluid_sph/FluidSolver.hpp"
@@ -80,46 +84,68 @@ int main(int argc, char** argv) {
   app.add_option("--particle-steps", particleSteps, "Work per measurement (steps = this / N)");
   app.add_option("--json", json, "Also write the results as JSON here");
   app.add_flag("--checksum", checksum, "Also print a hash of the final state");
+  int repeats = 1;
+  app.add_option("--repeats", repeats, "Runs per point, the fastest reported")
+      ->check(CLI::Range(1, 100));
   CLI11_PARSE(app, argc, argv);
 
   std::printf("%10s %8s %8s %7s %8s %14s %12s %9s %10s %14s%s\n", "particles", "fluid",
               "dp[mm]", "threads", "steps", "part-steps/s", "neighbours", "speedup",
               "bytes/part", "per CPU s", checksum ? "  state hash" : "");
   std::string rows;
+  struct Run {
+    double total = 0, rate = 0, cpuRate = 0, bytes = 0, neighbours = 0;
+    std::size_t fluid = 0;
+    int steps = 0;
+    std::uint64_t hash = 0;
+  };
   for (double n : sizes) {
     const FluidParams p = damBreak(spacingFor(n));
-    double base = 0;
-    for (int t : threads) {
-      omp_set_num_threads(t);
-      FluidSolver s(p, {0.0, -9.81}, "bench");
-      const double dt = s.stableTimeStep();
-      for (int k = 0; k < 5; ++k) s.step(dt);  // warm-up: first touches, list stride
-      const auto total = static_cast<double>(s.particles().size());
-      const int steps = std::max(10, static_cast<int>(particleSteps / total));
-      const auto t0 = std::chrono::steady_clock::now();
-      const double c0 = cpuSeconds();
-      for (int k = 0; k < steps; ++k) s.step(dt);
-      const double secs =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const double cpu = cpuSeconds() - c0;
-      const double rate = total * steps / secs;
-      if (t == threads.front()) base = rate;
-      const double bytes = static_cast<double>(s.memoryBytes()) / total;
-      const double cpuRate = total * steps / cpu;
-      std::printf("%10.0f %8zu %8.3f %7d %8d %14.3e %12.1f %9.2f %10.0f %14.3e", total,
-                  s.particles().count(Kind::Fluid), 1e3 * p.spacing, t, steps, rate,
-                  s.meanNeighbours(), rate / base, bytes, cpuRate);
-      if (checksum) std::printf("  %016llx", static_cast<unsigned long long>(stateHash(s.particles())));
+    std::vector<Run> best(threads.size());
+    std::vector<std::vector<double>> rates(threads.size());
+    for (int rep = 0; rep < repeats; ++rep)
+      for (std::size_t ti = 0; ti < threads.size(); ++ti) {
+        omp_set_num_threads(threads[ti]);
+        FluidSolver s(p, {0.0, -9.81}, "bench");
+        const double dt = s.stableTimeStep();
+        for (int k = 0; k < 5; ++k) s.step(dt);  // warm-up: first touches, list stride
+        Run r;
+        r.total = static_cast<double>(s.particles().size());
+        r.steps = std::max(10, static_cast<int>(particleSteps / r.total));
+        const auto t0 = std::chrono::steady_clock::now();
+        const double c0 = cpuSeconds();
+        for (int k = 0; k < r.steps; ++k) s.step(dt);
+        const double secs =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        r.rate = r.total * r.steps / secs;
+        r.cpuRate = r.total * r.steps / (cpuSeconds() - c0);
+        r.bytes = static_cast<double>(s.memoryBytes()) / r.total;
+        r.neighbours = s.meanNeighbours();
+        r.fluid = s.particles().count(Kind::Fluid);
+        if (checksum) r.hash = stateHash(s.particles());
+        rates[ti].push_back(r.rate);
+        if (r.rate > best[ti].rate) best[ti] = r;
+      }
+    for (std::size_t ti = 0; ti < threads.size(); ++ti) {
+      const Run& r = best[ti];
+      const int t = threads[ti];
+      std::printf("%10.0f %8zu %8.3f %7d %8d %14.3e %12.1f %9.2f %10.0f %14.3e", r.total,
+                  r.fluid, 1e3 * p.spacing, t, r.steps, r.rate, r.neighbours,
+                  r.rate / best.front().rate, r.bytes, r.cpuRate);
+      if (checksum) std::printf("  %016llx", static_cast<unsigned long long>(r.hash));
       std::printf("\n");
       std::fflush(stdout);
+      std::string list;
+      for (double v : rates[ti]) list += (list.empty() ? "" : ", ") + std::to_string(v);
       char buf[400];
       std::snprintf(buf, sizeof buf,
                     "%s    {\"particles\": %.0f, \"fluid\": %zu, \"dp\": %.6g, \"threads\": %d, "
                     "\"steps\": %d, \"particle_steps_per_s\": %.6g, \"neighbours\": %.3f, "
-                    "\"bytes_per_particle\": %.1f, \"particle_steps_per_cpu_s\": %.6g}",
-                    rows.empty() ? "" : ",\n", total, s.particles().count(Kind::Fluid),
-                    p.spacing, t, steps, rate, s.meanNeighbours(), bytes, cpuRate);
-      rows += buf;
+                    "\"bytes_per_particle\": %.1f, \"particle_steps_per_cpu_s\": %.6g, "
+                    "\"runs_particle_steps_per_s\": [",
+                    rows.empty() ? "" : ",\n", r.total, r.fluid, p.spacing, t, r.steps, r.rate,
+                    r.neighbours, r.bytes, r.cpuRate);
+      rows += buf + list + "]}";
     }
   }
   if (!json.empty()) std::ofstream(json) << "{\"results\": [\n" << rows << "\n]}\n";

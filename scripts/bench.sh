@@ -9,11 +9,11 @@
 #                    [--fluid-sizes 20000,80000,320000,1300000] [--fluid-particle-steps 2e7]
 #                    [--solid-sizes 10000,100000,1000000] [--solid-particle-steps 2e7]
 #                    [--exchange-sizes 100,1000,10000,100000] [--exchange-repeats 3]
-#                    [--repeats 1] [--quick] [--no-build]
+#                    [--repeats 3] [--quick] [--no-build]
 #
 # --build: build directory (default build; configured Release and the three bench targets built
-# first unless --no-build). --out: default runs/bench. --repeats: solid runs per point (the
-# fastest is kept). --quick: small sizes, a minute or so, to check the command itself.
+# first unless --no-build). --out: default runs/bench. --repeats: fluid and solid runs per point
+# (the fastest is kept; fluid alternates the thread counts between runs). --quick: small sizes, a minute or so, to check the command itself.
 # About 5-10 min on 2 cores. Timings on a shared machine are low and noisy: the load average is
 # recorded before and after each part; compare figures from one quiet machine only.
 set -euo pipefail
@@ -30,7 +30,7 @@ solid_sizes=10000,100000,1000000
 solid_ps=2e7
 exchange_sizes=100,1000,10000,100000
 exchange_repeats=3
-repeats=1
+repeats=3
 do_build=1
 while [ $# -gt 0 ]; do
   case $1 in
@@ -47,7 +47,7 @@ while [ $# -gt 0 ]; do
     --repeats) repeats=$2; shift 2 ;;
     --quick)
       fluid_sizes=5000,20000; fluid_ps=2e6; solid_sizes=5000,20000; solid_ps=2e6
-      exchange_sizes=100,10000; exchange_repeats=1; shift ;;
+      exchange_sizes=100,10000; exchange_repeats=1; repeats=1; shift ;;
     --no-build) do_build=0; shift ;;
     -h|--help) usage ;;
     *) echo "bench: unknown option '$1'" >&2; usage ;;
@@ -90,7 +90,7 @@ run_part() {  # name, command...
 rm -f "$out/fluid.json" "$out/solid.json" "$out/exchange.json" "$out/exchange_one_cpu.json"
 if wants fluid; then
   run_part fluid "${BENCH_FLUID:-$build/fluid_sph/bench_fluid}" --sizes "$fluid_sizes" \
-    --threads "$threads" --particle-steps "$fluid_ps" --json "$out/fluid.json"
+    --threads "$threads" --particle-steps "$fluid_ps" --repeats "$repeats" --json "$out/fluid.json"
 fi
 if wants solid; then
   run_part solid "$build/solid_dem/bench_solid" --sizes "$solid_sizes" --threads "$threads" \

@@ -88,5 +88,26 @@ class BenchSolidSmoke(unittest.TestCase):
             self.assertGreater(r["bytes_per_particle"], 0)
 
 
+class BenchFluidSmoke(unittest.TestCase):
+    def test_repeats_keep_the_fastest_of_identical_runs(self):
+        exe = os.environ["BENCH_FLUID"]
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "fluid.json")
+            stdout = run([exe, "--sizes", "3000", "--threads", "1,2", "--particle-steps", "3e4",
+                          "--repeats", "2", "--checksum", "--json", out])
+            with open(out) as f:
+                rows = json.load(f)["results"]
+        self.assertEqual([r["threads"] for r in rows], [1, 2])
+        for r in rows:
+            self.assertEqual(len(r["runs_particle_steps_per_s"]), 2)
+            # The best run, within the %.6g the JSON writes it with.
+            self.assertAlmostEqual(r["particle_steps_per_s"], max(r["runs_particle_steps_per_s"]),
+                                   delta=1e-5 * r["particle_steps_per_s"])
+            self.assertTrue(15 < r["neighbours"] < 25, r)  # h = 1.25 dp in 2D: about 20
+        # Every run did the same work: one state hash, whatever the thread count.
+        hashes = {line.split()[-1] for line in stdout.splitlines()[1:] if line.strip()}
+        self.assertEqual(len(hashes), 1, stdout)
+
+
 if __name__ == "__main__":
     unittest.main()
