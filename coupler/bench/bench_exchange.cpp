@@ -18,7 +18,6 @@
 //   bench_exchange [--sizes 100,1000,10000,100000] [--windows 0] [--repeats 3] [--cpu K] [--json F]
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
-#include <malloc.h>
 #include <sched.h>
 #include <unistd.h>
 
@@ -36,6 +35,7 @@
 #include <vector>
 #include <zmq.hpp>
 
+#include "Channel.hpp"
 #include "Coupler.hpp"
 #include "InterfaceWire.hpp"
 #include "Messages.hpp"
@@ -392,10 +392,9 @@ int main(int argc, char** argv) {
   app.add_option("--json", json, "Also write the results as JSON here");
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::warn);  // the coupler's connection lines
-  // The heap policy every Channel sets when it is made (Channel.cpp, keepFreedMemory), set
-  // first so that --codec-only, which makes no Channel, measures under it too.
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 64 << 20);
+  // The heap policy every Channel sets when it is made, set first so that --codec-only, which
+  // makes no Channel, measures under it too.
+  keepFreedMemory();
 
   if (cpu >= 0) {  // before any thread: they all inherit it
     cpu_set_t set;

@@ -292,9 +292,9 @@ void Coupler::relayTo(const std::string& peer, Received& r, bool last) {
 void Coupler::runWindow(std::uint64_t n) {
   if (checkpointDue(n)) awaitCheckpoints(n);
   const bool last = n + 1 == windows_;
-  // The messages are checked where they were decoded and passed on as they came (perf, 10 k
-  // particles: copying them out and encoding them again was most of the hub's time); only an
-  // exchange record copies them out.
+  // The messages are checked inside the frames they came in and passed on as those bytes
+  // (perf, 10 k particles: copying them out and encoding them again was most of the hub's
+  // time); only an exchange record copies them out.
   // 1. solid -> coupler: the interface state at t_n.
   Received in = receiveFrom("solid", v1::Envelope::kState, "InterfaceState");
   auto relayStart = Clock::now();

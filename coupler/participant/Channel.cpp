@@ -62,12 +62,14 @@ void checkIpcPath(const std::string& endpoint) {
   }
 }
 
-/// Every message decoded allocates its arrays afresh (a oneof body is deleted, not reused, when
-/// the Envelope is cleared) and frees them after use. glibc returns freed memory at the top of
-/// the heap to the system past 128 KiB, so each window's arrays were page-faulted in anew:
-/// perf, 10 k-particle state: 2.48 ms to decode, 75 % of it page faults; with freed memory
-/// kept, 74 us (100 k: 30.3 ms -> 0.88 ms). Kept up to 32 MiB (glibc's largest mmap
-/// threshold), once per process.
+}  // namespace
+
+// Every message decoded allocates its arrays afresh (a oneof body is deleted, not reused, when
+// the Envelope is cleared) and frees them after use. glibc returns freed memory at the top of
+// the heap to the system past 128 KiB, so each window's arrays were page-faulted in anew:
+// perf, 10 k-particle state: 2.48 ms to decode, 75 % of it page faults; with freed memory
+// kept, 74 us (100 k: 30.3 ms -> 0.88 ms). Kept up to 32 MiB (glibc's largest mmap
+// threshold), once per process.
 void keepFreedMemory() {
   static std::once_flag once;
   std::call_once(once, [] {
@@ -75,8 +77,6 @@ void keepFreedMemory() {
     mallopt(M_TRIM_THRESHOLD, 64 << 20);
   });
 }
-
-}  // namespace
 
 std::string endpointDiagnosis(const std::string& endpoint) {
   if (endpoint.rfind("ipc://", 0) != 0) return {};

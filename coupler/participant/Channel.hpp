@@ -100,6 +100,10 @@ class Channel {
   std::chrono::steady_clock::time_point lastSend_ = std::chrono::steady_clock::now();
 };
 
+/// The heap policy every Channel sets when it is made, once per process: freed message memory
+/// is kept instead of given back to the system after each window (Channel.cpp says why).
+void keepFreedMemory();
+
 /// Human-readable name of an Envelope's body ("InterfaceState", ...).
 std::string bodyName(const v1::Envelope& e);
 
