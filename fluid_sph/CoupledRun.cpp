@@ -75,7 +75,7 @@ RunResult runCoupled(const std::string& path, const RunOptions& options) {
       if (participant.isCheckpointDue()) saveCheckpoint();
       if (participant.isWindowStart()) {
         // 2. The solid's interface particles at t_n become the moving boundary particles.
-        state = participant.readState();
+        participant.readState(state);  // into last window's arrays
         solver.setStructureParticles(state.ids, state.x, state.y, state.vx, state.vy,
                                      state.radius);
       }

@@ -76,6 +76,32 @@ bool sameArray(const DoubleArray& a, const Repeated& r) {
   return true;
 }
 
+/// The encoder's bytes for `b`'s fields, which must be the same with a memo that is empty,
+/// holds another message's ids (kept from the last input) or holds these ids (a second call).
+template <class View>
+std::string encoded(const BulkMessage& b, const BulkScalars& s, const View& v) {
+  static IdsMemos memos;  // as a Channel keeps them, across messages
+  IdsMemo& memo = b.body == v1::Envelope::kState ? memos.state : memos.forces;
+  // The encoder checks the values as it copies them: its answer must be validateValues()'.
+  bool valuesValid = true;
+  try {
+    validateValues(v, "the fuzzer");
+  } catch (const CouplingError&) {
+    valuesValid = false;
+  }
+  auto write = [&](IdsMemo* m) {
+    BulkEncoder enc(b.protocolVersion, b.sequence, s, v, m);
+    std::string out(enc.size(), '\0');
+    if (enc.write(out.data()) != valuesValid)
+      finding("the encoder's value check disagrees with validateValues()");
+    return out;
+  };
+  const std::string plain = write(nullptr);
+  if (write(&memo) != plain || write(&memo) != plain)
+    finding("the encoder writes other bytes with an ids memo");
+  return plain;
+}
+
 /// Bytes readBulk accepted: protobuf must parse them to the same message, and encoding that
 /// message in place must give protobuf's own bytes for it.
 void checkBulkAgainstProtobuf(const BulkMessage& b, const v1::Envelope& e) {
@@ -100,9 +126,7 @@ void checkBulkAgainstProtobuf(const BulkMessage& b, const v1::Envelope& e) {
     if (v.x.size() != v.ids.size() || v.y.size() != v.ids.size() || v.vx.size() != v.ids.size() ||
         v.vy.size() != v.ids.size() || v.radius.size() != v.ids.size())
       return;  // the encoder is only given equal lengths (validate() comes first)
-    BulkEncoder enc(b.protocolVersion, b.sequence, s, v);
-    mine.resize(enc.size());
-    enc.write(mine.data());
+    mine = encoded(b, s, v);
   } else {
     const auto& m = e.forces();
     const BulkScalars& s = b.scalars;
@@ -117,9 +141,7 @@ void checkBulkAgainstProtobuf(const BulkMessage& b, const v1::Envelope& e) {
       finding("forces arrays");
     const InterfaceForcesView v = b.forcesView();
     if (v.fx.size() != v.ids.size() || v.fy.size() != v.ids.size()) return;
-    BulkEncoder enc(b.protocolVersion, b.sequence, s, v);
-    mine.resize(enc.size());
-    enc.write(mine.data());
+    mine = encoded(b, s, v);
   }
   if (mine != e.SerializeAsString()) finding("the in-place encoding differs from protobuf's");
 }
@@ -129,6 +151,19 @@ void checkBulkAgainstProtobuf(const BulkMessage& b, const v1::Envelope& e) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   BulkMessage bulk;
   const bool inPlace = size <= kMaxMessageBytes && readBulk(data, size, bulk);
+  if (size <= kMaxMessageBytes) {
+    // With the ids memo a Channel keeps (here holding the last accepted input's ids, then,
+    // read again, these bytes' own), the answer must be the same.
+    static IdsMemos memo;
+    for (int pass = 0; pass < 2; ++pass) {
+      BulkMessage withMemo;
+      const bool ok = readBulk(data, size, withMemo, &memo);
+      if (ok != inPlace) finding("readBulk answers otherwise with an ids memo");
+      if (ok && !std::equal(withMemo.ids.begin(), withMemo.ids.end(), bulk.ids.begin(),
+                            bulk.ids.end()))
+        finding("readBulk reads other ids with an ids memo");
+    }
+  }
   v1::Envelope e;
   try {
     decodeEnvelope(data, size, "the fuzzer", e);

@@ -233,9 +233,10 @@ std::vector<double> coupledBlock(const std::string& endpoint, const InterfaceSta
     Participant p(options(Role::Fluid));
     p.initialize();
     InterfaceForces f = forcesTemplate;
+    InterfaceState s;
     while (p.isCouplingOngoing()) {
-      InterfaceState s = p.readState();
-      f.ids = std::move(s.ids);  // zero compute: the template's forces on the state's ids
+      p.readState(s);  // into last window's arrays, as fluid_sph does
+      f.ids = s.ids;   // zero compute: the template's forces on the state's ids
       p.advance(p.maxTimeStepSize());
       p.writeForces(f);
     }
@@ -246,10 +247,11 @@ std::vector<double> coupledBlock(const std::string& endpoint, const InterfaceSta
   {
     Participant p(options(Role::Solid));
     p.initialize();
+    InterfaceForces f;
     while (p.isCouplingOngoing()) {
       const auto t0 = Clock::now();
       p.writeState(state);
-      InterfaceForces f = p.readForces();
+      p.readForces(f);  // into last window's arrays, as solid_dem does
       times.push_back(secondsSince(t0));
       p.advance(p.maxTimeStepSize());
     }
@@ -288,39 +290,42 @@ Codec measureCodec(const InterfaceState& state, const InterfaceForces& forces) {
   BulkScalars scalars;
   scalars.window = 1;
   scalars.time = 0.5;
+  // As a Channel does each window: the ids those of the last window (IdsMemo), so they are
+  // compared rather than encoded or decoded; the copy out goes into last window's struct.
+  IdsMemos sent, received;
   // Encode as Channel::sendState does: the arrays where they are, straight into the bytes.
   c.encodeState = bestTime(
       [&] {
-        BulkEncoder e(kProtocolVersion, 1000000, scalars, view(state));
+        BulkEncoder e(kProtocolVersion, 1000000, scalars, view(state), &sent.state);
         buf.resize(e.size());
         e.write(buf.data());
       },
       n);
   const std::string stateWire = buf;
   // Decode as Channel::receive and Participant::readState do: read in place, copy out once.
+  InterfaceState stateOut;
   c.decodeState = bestTime(
       [&] {
         BulkMessage b;
-        if (!readBulk(stateWire.data(), stateWire.size(), b)) std::abort();
-        InterfaceState s;
-        copyArrays(b.stateView(), s);
+        if (!readBulk(stateWire.data(), stateWire.size(), b, &received)) std::abort();
+        copyArrays(b.stateView(), stateOut);
       },
       n);
   c.validateState = bestTime([&] { validate(state, "bench"); }, n);
   c.encodeForces = bestTime(
       [&] {
-        BulkEncoder e(kProtocolVersion, 1000000, scalars, view(forces));
+        BulkEncoder e(kProtocolVersion, 1000000, scalars, view(forces), &sent.forces);
         buf.resize(e.size());
         e.write(buf.data());
       },
       n);
   const std::string forcesWire = buf;
+  InterfaceForces forcesOut;
   c.decodeForces = bestTime(
       [&] {
         BulkMessage b;
-        if (!readBulk(forcesWire.data(), forcesWire.size(), b)) std::abort();
-        InterfaceForces f;
-        copyArrays(b.forcesView(), f);
+        if (!readBulk(forcesWire.data(), forcesWire.size(), b, &received)) std::abort();
+        copyArrays(b.forcesView(), forcesOut);
       },
       n);
   c.validateForces = bestTime([&] { validate(forces, state.ids, "bench"); }, n);
@@ -464,7 +469,7 @@ int main(int argc, char** argv) {
   }
   if (codec) {
     std::printf("\none thread, per call [us]: encode = struct -> bytes (BulkEncoder), decode = bytes"
-                " -> struct (readBulk, copyArrays)\n%10s %12s %12s %12s %12s %12s %12s\n",
+                " -> struct (readBulk, copyArrays), ids as the last window's (IdsMemo)\n%10s %12s %12s %12s %12s %12s %12s\n",
                 "particles", "enc_state", "dec_state", "valid_state", "enc_forces",
                 "dec_forces", "valid_forces");
     for (const auto& r : results)

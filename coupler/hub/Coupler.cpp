@@ -262,7 +262,7 @@ void Coupler::awaitCheckpoints(std::uint64_t n) {
   spdlog::info("checkpoint of window {} (t = {} s) written", n, c.time);
 }
 
-void Coupler::relayTo(const std::string& peer, Received& r, bool last) {
+bool Coupler::relayTo(const std::string& peer, Received& r, bool last) {
   auto& e = r.envelope;
   const bool senderSetLast = e.has_state() ? e.state().final_window() : e.forces().final_window();
   try {
@@ -270,18 +270,16 @@ void Coupler::relayTo(const std::string& peer, Received& r, bool last) {
       if (e.has_state()) {
         BulkScalars s = scalarsOf(e.state());
         s.finalWindow = false;
-        channel_->sendState(s, r.stateView(), peer);
-      } else {
-        BulkScalars s = scalarsOf(e.forces());
-        s.finalWindow = false;
-        channel_->sendForces(s, r.forcesView(), peer);
+        return channel_->sendState(s, r.stateView(), peer);
       }
-      return;
+      BulkScalars s = scalarsOf(e.forces());
+      s.finalWindow = false;
+      return channel_->sendForces(s, r.forcesView(), peer);
     }
     v1::Envelope changes;
     if (last && e.has_state()) changes.mutable_state()->set_final_window(true);
     if (last && e.has_forces()) changes.mutable_forces()->set_final_window(true);
-    channel_->forward(r, changes, peer);
+    return channel_->forward(r, changes, peer);
   } catch (const PeerError& err) {
     throw PeerError("coupler: lost the connection to the " + peer + " (" +
                     (peer == "fluid" ? fluidName_ : solidName_) +
@@ -308,9 +306,11 @@ void Coupler::runWindow(std::uint64_t n) {
     throw CouplingError("coupler: InterfaceState from the solid is for window " +
                         std::to_string(state.window()) + ", expected " + std::to_string(n));
   const InterfaceStateView stateArrays = in.stateView();  // in the frame as it came
-  validate(stateArrays, "solid (" + solidName_ + ")");
-  // 2. coupler -> fluid.
-  relayTo("fluid", in, last);
+  const std::string solid = "solid (" + solidName_ + ")";
+  validateShape(stateArrays, solid);
+  if (!in.bulk) validateValues(stateArrays, solid);  // parsed by protobuf: not in the frame
+  // 2. coupler -> fluid; the values in the frame are checked as they are relayed.
+  if (!relayTo("fluid", in, last)) failValues(stateArrays, solid);
   if (record_) state_ = in.toState();
   stateIds_.assign(stateArrays.ids.begin(), stateArrays.ids.end());
   double relay = std::chrono::duration<double>(Clock::now() - relayStart).count();
@@ -324,7 +324,9 @@ void Coupler::runWindow(std::uint64_t n) {
     throw CouplingError("coupler: InterfaceForces from the fluid is for window " +
                         std::to_string(forces.window()) + ", expected " + std::to_string(n));
   const InterfaceForcesView forceArrays = out.forcesView();
-  validate(forceArrays, stateIds_, "fluid (" + fluidName_ + ")");
+  const std::string fluid = "fluid (" + fluidName_ + ")";
+  validateShape(forceArrays, stateIds_, fluid);
+  if (!out.bulk) validateValues(forceArrays, fluid);  // parsed by protobuf: not in the frame
   // Newton's third law: total force on the solid + total force of the solid on the fluid = 0.
   for (std::size_t k = 0; k < forceArrays.fx.size(); ++k) {
     w.forceX += forceArrays.fx[k];
@@ -333,8 +335,8 @@ void Coupler::runWindow(std::uint64_t n) {
   w.residual = std::hypot(w.forceX + forces.reaction_x(), w.forceY + forces.reaction_y());
   w.interfaceParticles = stateIds_.size();
   largestResidual_ = std::max(largestResidual_, w.residual);
-  // 4. coupler -> solid.
-  relayTo("solid", out, last);
+  // 4. coupler -> solid; the values checked as they are relayed.
+  if (!relayTo("solid", out, last)) failValues(forceArrays, fluid);
   relay += std::chrono::duration<double>(Clock::now() - relayStart).count();
   w.relaySeconds = relay;
   if (record_) {

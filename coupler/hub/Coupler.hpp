@@ -73,8 +73,10 @@ class Coupler {
   void sendHeartbeat(const std::string& peer);
   /// Passes a received state or forces message on to `peer` with final_window set as `last`:
   /// its bytes forwarded (Channel::forward) unless the sender set final_window itself. A lost
-  /// connection becomes a PeerError naming the peer.
-  void relayTo(const std::string& peer, Received& r, bool last);
+  /// connection becomes a PeerError naming the peer. The array values are checked on the way
+  /// (Channel::forward, sendState): false, nothing sent, if one is not finite (or a radius not
+  /// > 0); the caller's failValues() names it.
+  bool relayTo(const std::string& peer, Received& r, bool last);
   /// Both CheckpointDone messages of window n (either order), then coupler.json and `latest`.
   void awaitCheckpoints(std::uint64_t n);
   bool checkpointDue(std::uint64_t n) const;

@@ -148,25 +148,33 @@ InterfaceForcesView Received::forcesView() const {
   return bulk ? bulk->forcesView() : view(envelope.forces());
 }
 
-InterfaceState Received::toState() const {
+bool Received::copyTo(InterfaceState& s) const {
   const BulkScalars sc = scalarsOf(envelope.state());
-  InterfaceState s;
   s.window = sc.window;
   s.time = sc.time;
   s.finalWindow = sc.finalWindow;
-  copyArrays(stateView(), s);
-  return s;
+  return copyArraysChecked(stateView(), s);
 }
 
-InterfaceForces Received::toForces() const {
+bool Received::copyTo(InterfaceForces& f) const {
   const BulkScalars sc = scalarsOf(envelope.forces());
-  InterfaceForces f;
   f.window = sc.window;
   f.time = sc.time;
   f.finalWindow = sc.finalWindow;
   f.reactionX = sc.reactionX;
   f.reactionY = sc.reactionY;
-  copyArrays(forcesView(), f);
+  return copyArraysChecked(forcesView(), f);
+}
+
+InterfaceState Received::toState() const {
+  InterfaceState s;
+  (void)copyTo(s);
+  return s;
+}
+
+InterfaceForces Received::toForces() const {
+  InterfaceForces f;
+  (void)copyTo(f);
   return f;
 }
 
@@ -246,32 +254,68 @@ bool Channel::send(v1::Envelope& e, const std::string& to, bool dontWait) {
   return sendFrame(frame, bodyName(e), to, dontWait);
 }
 
-void Channel::forward(const Received& r, v1::Envelope& changes, const std::string& to) {
+bool Channel::forward(const Received& r, v1::Envelope& changes, const std::string& to) {
   if (!r.frame) throw std::logic_error("Channel::forward: the message has no frame (not from receive())");
   changes.set_protocol_version(kProtocolVersion);
   changes.set_sequence(sentSequence_[to] + 1);
   const std::size_t head = r.frame->size(), tail = changes.ByteSizeLong();
   zmq::message_t frame(head + tail);
   auto* out = static_cast<std::uint8_t*>(frame.data());
-  std::memcpy(out, r.frame->data(), head);
+  const auto* in = static_cast<const std::uint8_t*>(r.frame->data());
+  // The bytes between the arrays are copied as they are, the arrays with their check.
+  struct Region {
+    std::size_t offset, count;
+    bool positive;
+  };
+  Region regions[5];
+  std::size_t regionCount = 0;
+  if (r.bulk) {
+    const bool state = r.bulk->body == v1::Envelope::kState;
+    for (std::size_t k = 0; k < (state ? 5u : 2u); ++k) {
+      const DoubleArray& a = r.bulk->arrays[k];
+      if (a.empty()) continue;
+      const auto offset = static_cast<std::size_t>(a.bytes() - in);
+      if (a.bytes() < in || offset + 8 * a.size() > head)
+        throw std::logic_error("Channel::forward: an array outside its frame");
+      // In the frame's order (protobuf allows any): insert in place among the ones before.
+      std::size_t at = regionCount++;
+      for (; at > 0 && regions[at - 1].offset > offset; --at) regions[at] = regions[at - 1];
+      regions[at] = {offset, a.size(), state && k == 4};
+    }
+  }
+  bool valuesOk = true;
+  std::size_t done = 0;
+  for (std::size_t k = 0; k < regionCount; ++k) {
+    const Region& g = regions[k];
+    std::memcpy(out + done, in + done, g.offset - done);
+    valuesOk &= copyChecked(out + g.offset, in + g.offset, g.count, g.positive);
+    done = g.offset + 8 * g.count;
+  }
+  std::memcpy(out + done, in + done, head - done);
+  if (!valuesOk) return false;
   changes.SerializeWithCachedSizesToArray(out + head);
   sendFrame(frame, bodyName(r.envelope), to, false);
+  return true;
 }
 
-void Channel::sendEncoded(const BulkEncoder& encoder, const std::string& body,
+bool Channel::sendEncoded(const BulkEncoder& encoder, const std::string& body,
                           const std::string& to) {
   zmq::message_t frame(encoder.size());
-  encoder.write(frame.data());
+  if (!encoder.write(frame.data())) return false;
   sendFrame(frame, body, to, false);
+  return true;
 }
 
-void Channel::sendState(const BulkScalars& s, const InterfaceStateView& v, const std::string& to) {
-  sendEncoded(BulkEncoder(kProtocolVersion, sentSequence_[to] + 1, s, v), "InterfaceState", to);
+bool Channel::sendState(const BulkScalars& s, const InterfaceStateView& v, const std::string& to) {
+  return sendEncoded(BulkEncoder(kProtocolVersion, sentSequence_[to] + 1, s, v, &sentIds_.state),
+                     "InterfaceState", to);
 }
 
-void Channel::sendForces(const BulkScalars& s, const InterfaceForcesView& v,
+bool Channel::sendForces(const BulkScalars& s, const InterfaceForcesView& v,
                          const std::string& to) {
-  sendEncoded(BulkEncoder(kProtocolVersion, sentSequence_[to] + 1, s, v), "InterfaceForces", to);
+  return sendEncoded(
+      BulkEncoder(kProtocolVersion, sentSequence_[to] + 1, s, v, &sentIds_.forces),
+      "InterfaceForces", to);
 }
 
 bool Channel::sendFrame(zmq::message_t& frame, const std::string& body, const std::string& to,
@@ -329,7 +373,7 @@ std::optional<Received> Channel::receive(std::chrono::milliseconds timeout) {
   if (extra) throw CouplingError("malformed message from " + who + ": more than one frame");
   refuseOversize(frame->size(), who);
   BulkMessage bulk;
-  if (readBulk(frame->data(), frame->size(), bulk)) {
+  if (readBulk(frame->data(), frame->size(), bulk, &receivedIds_)) {
     setScalars(bulk, r.envelope);
     r.bulk = std::move(bulk);
   } else {

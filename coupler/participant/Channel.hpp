@@ -41,6 +41,11 @@ struct Received {
   /// The body as the plain struct, its arrays copied once.
   InterfaceState toState() const;
   InterfaceForces toForces() const;
+  /// The same into an existing struct: arrays of the same length are overwritten where they
+  /// are (no allocation, no zero fill, memory the receiver touched last window). The values
+  /// are checked on the way (copyArraysChecked): false if one is not finite or a radius not > 0.
+  bool copyTo(InterfaceState& s) const;
+  bool copyTo(InterfaceForces& f) const;
 };
 
 class Channel {
@@ -59,16 +64,21 @@ class Channel {
   /// and returns false instead of waiting; otherwise it returns true.
   bool send(v1::Envelope& e, const std::string& to = {}, bool dontWait = false);
   /// Sends an InterfaceState (InterfaceForces) with the scalars of `s` and the arrays of `v`,
-  /// written into the frame from where they are (BulkEncoder), stamped as send() does.
-  void sendState(const BulkScalars& s, const InterfaceStateView& v, const std::string& to = {});
-  void sendForces(const BulkScalars& s, const InterfaceForcesView& v, const std::string& to = {});
+  /// written into the frame from where they are (BulkEncoder), stamped as send() does. The
+  /// values are checked as they are written: if one is not finite (or a radius not > 0) nothing
+  /// is sent and it returns false (validateValues() then names it). `v` must have its shape
+  /// checked (validateShape()).
+  bool sendState(const BulkScalars& s, const InterfaceStateView& v, const std::string& to = {});
+  bool sendForces(const BulkScalars& s, const InterfaceForcesView& v, const std::string& to = {});
   /// Sends the message `r` came as on to `to`, changed only by the fields set in `changes`
   /// (which gets this channel's version and sequence; `r` must come from this channel's
   /// receive()). Protobuf reads a message followed by another as the two merged, the later
   /// scalars replacing the earlier and sub-messages merging, so the relay copies the bytes once
   /// instead of encoding every array again. `changes` cannot clear a field (proto3 does not
-  /// write false or 0): for that, send() the decoded envelope.
-  void forward(const Received& r, v1::Envelope& changes, const std::string& to);
+  /// write false or 0): for that, send() the decoded envelope. For a message read in place
+  /// (`r.bulk`) the array values are checked as they are copied, as sendState() checks them:
+  /// false, nothing sent, if one is wrong. Other messages are copied unchecked (true).
+  bool forward(const Received& r, v1::Envelope& changes, const std::string& to);
   /// Waits at most `timeout` for one message. Returns nullopt on timeout. An InterfaceState
   /// or InterfaceForces in a plain encoding is read in place (Received::bulk); any other
   /// message is parsed by protobuf. Throws
@@ -92,8 +102,9 @@ class Channel {
   /// Sends a frame that holds a message with body `body` (named in an error) and counts it.
   bool sendFrame(zmq::message_t& frame, const std::string& body, const std::string& to,
                  bool dontWait);
-  void sendEncoded(const BulkEncoder& encoder, const std::string& body, const std::string& to);
+  bool sendEncoded(const BulkEncoder& encoder, const std::string& body, const std::string& to);
 
+  IdsMemos sentIds_, receivedIds_;  // the last ids of each body (InterfaceWire.hpp: IdsMemo)
   std::size_t bytesSent_ = 0;
   int receiveTimeoutMs_ = -1;  // ZMQ_RCVTIMEO as last set (-1: ZeroMQ's default, wait forever)
   std::map<std::string, std::uint64_t> lastSequence_;  // per sender

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <stdexcept>
 
 #include "Protocol.hpp"
 
@@ -114,7 +115,45 @@ void validate(const WindowSchedule& w, const std::string& from) {
                         "; it must be in [0, " + number(kMaxTimeoutSeconds) + "] s");
 }
 
-void validate(const InterfaceStateView& s, const std::string& from) {
+bool copyChecked(void* dst, const void* src, std::size_t n, bool positive) {
+  constexpr std::size_t kChunk = 512;  // doubles: 4 KiB
+  auto* out = static_cast<unsigned char*>(dst);
+  const auto* in = static_cast<const unsigned char*>(src);
+  bool ok = true;
+  for (std::size_t k = 0; k < n; k += kChunk) {
+    const std::size_t m = std::min(kChunk, n - k);
+    std::memcpy(out + 8 * k, in + 8 * k, 8 * m);
+    const DoubleArray copied = DoubleArray::atBytes(out + 8 * k, m);
+    ok &= positive ? allFinitePositive(copied) : allFinite(copied);
+  }
+  return ok;
+}
+
+namespace {
+bool copyInto(const DoubleArray& from, std::vector<double>& to, bool positive = false) {
+  to.resize(from.size());
+  return copyChecked(to.data(), from.bytes(), from.size(), positive);
+}
+}  // namespace
+
+bool copyArraysChecked(const InterfaceStateView& v, InterfaceState& s) {
+  s.ids.assign(v.ids.begin(), v.ids.end());
+  bool ok = copyInto(v.x, s.x);
+  ok &= copyInto(v.y, s.y);
+  ok &= copyInto(v.vx, s.vx);
+  ok &= copyInto(v.vy, s.vy);
+  ok &= copyInto(v.radius, s.radius, true);
+  return ok;
+}
+
+bool copyArraysChecked(const InterfaceForcesView& v, InterfaceForces& f) {
+  f.ids.assign(v.ids.begin(), v.ids.end());
+  bool ok = copyInto(v.fx, f.fx);
+  ok &= copyInto(v.fy, f.fy);
+  return ok;
+}
+
+void validateShape(const InterfaceStateView& s, const std::string& from) {
   const char* msg = "InterfaceState";
   const std::size_t n = s.ids.size();
   if (!std::isfinite(s.time))
@@ -125,17 +164,6 @@ void validate(const InterfaceStateView& s, const std::string& from) {
   checkLength(s.vx.size(), n, msg, "vx", from);
   checkLength(s.vy.size(), n, msg, "vy", from);
   checkLength(s.radius.size(), n, msg, "radius", from);
-  checkFinite(s.x, s.ids, msg, "x", from);
-  checkFinite(s.y, s.ids, msg, "y", from);
-  checkFinite(s.vx, s.ids, msg, "vx", from);
-  checkFinite(s.vy, s.ids, msg, "vy", from);
-  checkFinite(s.radius, s.ids, msg, "radius", from);
-  if (!allFinitePositive(s.radius))
-    for (std::size_t k = 0; k < n; ++k)
-      if (!(s.radius[k] > 0))
-        throw CouplingError(std::string(msg) + " from the " + from + ": 'radius' of particle id " +
-                            std::to_string(s.ids[k]) + " is " + number(s.radius[k]) +
-                            "; radii must be > 0");
   // Unique ids. Our solid sends them in increasing order: strictly increasing proves it in one
   // pass; only another order needs the sort (callgrind: the copy and sort were 17 % of a
   // 100 k-particle exchange, done three times per window).
@@ -148,8 +176,29 @@ void validate(const InterfaceStateView& s, const std::string& from) {
                         std::to_string(*dup) + " appears more than once in 'ids'");
 }
 
-void validate(const InterfaceForcesView& f, std::span<const std::int64_t> expectedIds,
-              const std::string& from) {
+void validateValues(const InterfaceStateView& s, const std::string& from) {
+  const char* msg = "InterfaceState";
+  checkFinite(s.x, s.ids, msg, "x", from);
+  checkFinite(s.y, s.ids, msg, "y", from);
+  checkFinite(s.vx, s.ids, msg, "vx", from);
+  checkFinite(s.vy, s.ids, msg, "vy", from);
+  // Finite and > 0 in one pass; only a failure asks which (a non-finite radius is named so).
+  if (allFinitePositive(s.radius)) return;
+  checkFinite(s.radius, s.ids, msg, "radius", from);
+  for (std::size_t k = 0; k < s.radius.size(); ++k)
+    if (!(s.radius[k] > 0))
+      throw CouplingError(std::string(msg) + " from the " + from + ": 'radius' of particle id " +
+                          std::to_string(s.ids[k]) + " is " + number(s.radius[k]) +
+                          "; radii must be > 0");
+}
+
+void validate(const InterfaceStateView& s, const std::string& from) {
+  validateShape(s, from);
+  validateValues(s, from);
+}
+
+void validateShape(const InterfaceForcesView& f, std::span<const std::int64_t> expectedIds,
+                   const std::string& from) {
   const char* msg = "InterfaceForces";
   if (!std::isfinite(f.time))
     throw CouplingError(std::string(msg) + " from the " + from + ": 'time' is " +
@@ -167,11 +216,33 @@ void validate(const InterfaceForcesView& f, std::span<const std::int64_t> expect
                             " there; forces must use the state's ids in the state's order");
   checkLength(f.fx.size(), f.ids.size(), msg, "fx", from);
   checkLength(f.fy.size(), f.ids.size(), msg, "fy", from);
-  checkFinite(f.fx, f.ids, msg, "fx", from);
-  checkFinite(f.fy, f.ids, msg, "fy", from);
   if (!std::isfinite(f.reactionX) || !std::isfinite(f.reactionY))
     throw CouplingError(std::string(msg) + " from the " + from +
                         ": 'reaction_x'/'reaction_y' must be finite");
+}
+
+void validateValues(const InterfaceForcesView& f, const std::string& from) {
+  const char* msg = "InterfaceForces";
+  checkFinite(f.fx, f.ids, msg, "fx", from);
+  checkFinite(f.fy, f.ids, msg, "fy", from);
+}
+
+void failValues(const InterfaceStateView& s, const std::string& from) {
+  validateValues(s, from);
+  throw std::logic_error("InterfaceState from the " + from +
+                         ": copyChecked found a wrong value that validateValues() does not");
+}
+
+void failValues(const InterfaceForcesView& f, const std::string& from) {
+  validateValues(f, from);
+  throw std::logic_error("InterfaceForces from the " + from +
+                         ": copyChecked found a wrong value that validateValues() does not");
+}
+
+void validate(const InterfaceForcesView& f, std::span<const std::int64_t> expectedIds,
+              const std::string& from) {
+  validateShape(f, expectedIds, from);
+  validateValues(f, from);
 }
 
 }  // namespace sphdem::coupling

@@ -135,6 +135,32 @@ inline void copyArrays(const InterfaceForcesView& v, InterfaceForces& f) {
   v.fy.copyTo(f.fy);
 }
 
+/// Copies `n` doubles from `src` to `dst` (any alignment) and says whether all were finite
+/// (with `positive`, also > 0), in one pass: each 4 KiB chunk is checked in L1 right after it is
+/// copied. (perf, 10 k-particle exchange: checking the arrays separately, in the sender, the
+/// coupler and the receiver, was 10 % of the samples, as much as the copies themselves.)
+bool copyChecked(void* dst, const void* src, std::size_t n, bool positive = false);
+
+/// The arrays of `v` into `s` as copyArrays() does, the values checked on the way
+/// (copyChecked; radius > 0): false if one is not finite (or a radius not > 0).
+bool copyArraysChecked(const InterfaceStateView& v, InterfaceState& s);
+bool copyArraysChecked(const InterfaceForcesView& v, InterfaceForces& f);
+
+/// validate() is validateShape() then validateValues(). A side that copies the arrays anyway
+/// checks the shape first, copies with copyArraysChecked() (or encodes, or relays with the
+/// check), and calls validateValues() only when that says a value is wrong, for the message.
+/// Shape: the time finite, the arrays of equal length, the ids unique (forces: the expected).
+/// Values: every value finite, every radius > 0; the error names the field and the particle.
+void validateShape(const InterfaceStateView& s, const std::string& from);
+void validateValues(const InterfaceStateView& s, const std::string& from);
+void validateShape(const InterfaceForcesView& f, std::span<const std::int64_t> expectedIds,
+                   const std::string& from);
+void validateValues(const InterfaceForcesView& f, const std::string& from);
+/// For a copy or encoding whose check said a value is wrong: throws validateValues()'s error
+/// (std::logic_error if it finds none: the two checks would disagree).
+[[noreturn]] void failValues(const InterfaceStateView& s, const std::string& from);
+[[noreturn]] void failValues(const InterfaceForcesView& f, const std::string& from);
+
 /// Throws CouplingError naming `from`, the field and the offending index if the arrays differ
 /// in length, an id repeats, a radius is not > 0 or a value (or the time) is not finite.
 void validate(const InterfaceStateView& s, const std::string& from);

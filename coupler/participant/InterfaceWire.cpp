@@ -2,9 +2,11 @@
 
 #include <google/protobuf/io/coded_stream.h>
 
+#include <algorithm>
 #include <bit>
 #include <climits>
 #include <cstring>
+#include <memory>
 
 #include "coupling.pb.h"
 
@@ -60,7 +62,7 @@ bool readPackedIds(const std::uint8_t* p, const std::uint8_t* end, std::vector<s
   std::size_t count = 0;
   for (const std::uint8_t* q = p; q < end; ++q) count += *q < 0x80;
   if (p < end && end[-1] >= 0x80) return false;  // the last varint is cut off
-  ids.resize(count);
+  ids.resize(count);  // (a fresh vector: its zero fill is 2 % of the decode)
   // Reads past p[0] are in range: a byte >= 0x80 is never the last one (checked above).
   for (std::size_t k = 0; k < count; ++k) {
     std::uint64_t v = p[0];
@@ -103,10 +105,29 @@ int arraySlot(int body, int field) {
   return -1;
 }
 
+/// The packed ids in [p, p + length) into `out`: the memo's when the bytes are its bytes,
+/// else decoded (and then remembered by the memo). False on invalid varints.
+bool readIds(const std::uint8_t* p, std::size_t length, BulkMessage& out, IdsMemo* memo) {
+  if (memo && memo->ids && memo->bytes.size() == length &&
+      (length == 0 || std::memcmp(memo->bytes.data(), p, length) == 0)) {
+    out.idsStorage = memo->ids;
+  } else {
+    auto ids = std::make_shared<std::vector<std::int64_t>>();
+    if (!readPackedIds(p, p + length, *ids)) return false;
+    if (memo) {
+      memo->bytes.assign(p, p + length);
+      memo->ids = ids;
+    }
+    out.idsStorage = std::move(ids);
+  }
+  out.ids = *out.idsStorage;
+  return true;
+}
+
 /// Reads one InterfaceState/InterfaceForces body (the stream limited to it) into `out`,
 /// merging with what an earlier part of the same body set. `seen` marks arrays already read.
 bool readBody(CodedInputStream& in, const std::uint8_t* base, int body, BulkMessage& out,
-              unsigned& seen) {
+              unsigned& seen, IdsMemo* memo) {
   const bool state = body == Env::kState;
   for (;;) {
     if (in.BytesUntilLimit() == 0) return true;  // the body's end
@@ -124,7 +145,7 @@ bool readBody(CodedInputStream& in, const std::uint8_t* base, int body, BulkMess
       // Both bodies number their ids 3; a field read twice would be concatenated by protobuf.
       const unsigned bit = 1u << (slot < 0 ? 5 : slot);
       if (field == kIds && slot < 0) {
-        if ((seen & bit) || !readPackedIds(p, p + length, out.ids)) return false;
+        if ((seen & bit) || !readIds(p, length, out, memo)) return false;
       } else if (slot >= 0) {
         if ((seen & bit) || length % 8 != 0) return false;
         out.arrays[slot] = DoubleArray::atBytes(p, length / 8);
@@ -167,7 +188,7 @@ InterfaceForcesView BulkMessage::forcesView() const {
           scalars.reactionX, scalars.reactionY};
 }
 
-bool readBulk(const void* data, std::size_t size, BulkMessage& out) {
+bool readBulk(const void* data, std::size_t size, BulkMessage& out, IdsMemos* memo) {
   if (size > static_cast<std::size_t>(INT_MAX)) return false;
   const auto* base = static_cast<const std::uint8_t*>(data);
   CodedInputStream in(base, static_cast<int>(size));
@@ -191,7 +212,8 @@ bool readBulk(const void* data, std::size_t size, BulkMessage& out) {
       std::uint32_t length = 0;
       if (!readLength(in, length)) return false;
       const auto limit = in.PushLimit(static_cast<int>(length));
-      if (!readBody(in, base, body, out, seen)) return false;
+      IdsMemo* idsMemo = !memo ? nullptr : body == Env::kState ? &memo->state : &memo->forces;
+      if (!readBody(in, base, body, out, seen, idsMemo)) return false;
       in.PopLimit(limit);
     } else {
       return false;  // another body or an unknown field: the generated parser's job
@@ -200,25 +222,40 @@ bool readBulk(const void* data, std::size_t size, BulkMessage& out) {
 }
 
 BulkEncoder::BulkEncoder(std::uint32_t version, std::uint64_t sequence, const BulkScalars& scalars,
-                         const InterfaceStateView& state)
+                         const InterfaceStateView& state, IdsMemo* memo)
     : version_(version), sequence_(sequence), scalars_(scalars), body_(Env::kState),
       ids_(state.ids), arrays_{state.x, state.y, state.vx, state.vy, state.radius},
       arrayCount_(5) {
-  measure();
+  measure(memo);
 }
 
 BulkEncoder::BulkEncoder(std::uint32_t version, std::uint64_t sequence, const BulkScalars& scalars,
-                         const InterfaceForcesView& forces)
+                         const InterfaceForcesView& forces, IdsMemo* memo)
     : version_(version), sequence_(sequence), scalars_(scalars), body_(Env::kForces),
       ids_(forces.ids), arrays_{forces.fx, forces.fy}, arrayCount_(2) {
-  measure();
+  measure(memo);
 }
 
 // Sizes as protobuf counts them: proto3 leaves out a zero scalar (a double whose bits are all
 // zero; -0.0 is written), false and an empty array; every tag here is one byte (fields < 16).
-void BulkEncoder::measure() {
+void BulkEncoder::measure(IdsMemo* memo) {
+  if (memo && !(memo->ids && std::equal(ids_.begin(), ids_.end(), memo->ids->begin(),
+                                        memo->ids->end()))) {
+    // New ids: encoded once, into the memo (at most 10 bytes each), and copied from there.
+    memo->bytes.resize(10 * ids_.size());
+    std::uint8_t* q = memo->bytes.data();
+    for (std::int64_t id : ids_)
+      q = CodedOutputStream::WriteVarint64ToArray(static_cast<std::uint64_t>(id), q);
+    memo->bytes.resize(static_cast<std::size_t>(q - memo->bytes.data()));
+    memo->ids = std::make_shared<const std::vector<std::int64_t>>(ids_.begin(), ids_.end());
+  }
+  idsFrom_ = memo;
   idsBytes_ = 0;
-  for (std::int64_t id : ids_) idsBytes_ += CodedOutputStream::VarintSize64(static_cast<std::uint64_t>(id));
+  if (memo)
+    idsBytes_ = memo->bytes.size();
+  else
+    for (std::int64_t id : ids_)
+      idsBytes_ += CodedOutputStream::VarintSize64(static_cast<std::uint64_t>(id));
   auto packed = [](std::size_t bytes) {
     return bytes == 0 ? 0 : 1 + CodedOutputStream::VarintSize32(static_cast<std::uint32_t>(bytes)) + bytes;
   };
@@ -240,7 +277,7 @@ void BulkEncoder::measure() {
           CodedOutputStream::VarintSize32(static_cast<std::uint32_t>(bodyBytes_)) + bodyBytes_;
 }
 
-void BulkEncoder::write(void* out) const {
+bool BulkEncoder::write(void* out) const {
   auto* p = static_cast<std::uint8_t*>(out);
   auto varint = [&](int field, std::uint64_t v) {
     p = CodedOutputStream::WriteTagToArray(tag(field, kVarint), p);
@@ -263,15 +300,22 @@ void BulkEncoder::write(void* out) const {
   fixed(kTime, scalars_.time);
   if (idsBytes_ > 0) {
     head(kIds, idsBytes_);
-    for (std::int64_t id : ids_)
-      p = CodedOutputStream::WriteVarint64ToArray(static_cast<std::uint64_t>(id), p);
+    if (idsFrom_) {
+      std::memcpy(p, idsFrom_->bytes.data(), idsBytes_);
+      p += idsBytes_;
+    } else {
+      for (std::int64_t id : ids_)
+        p = CodedOutputStream::WriteVarint64ToArray(static_cast<std::uint64_t>(id), p);
+    }
   }
   const int first = state ? static_cast<int>(State::kXFieldNumber) : static_cast<int>(Forces::kFxFieldNumber);
+  bool valuesOk = true;
   for (std::size_t k = 0; k < arrayCount_; ++k) {
     const std::size_t bytes = 8 * arrays_[k].size();
     if (bytes == 0) continue;
     head(first + static_cast<int>(k), bytes);
-    std::memcpy(p, arrays_[k].bytes(), bytes);  // the wire's doubles are the host's (LE)
+    // The wire's doubles are the host's (LE); checked as they are copied (a radius: > 0).
+    valuesOk &= copyChecked(p, arrays_[k].bytes(), arrays_[k].size(), state && k == 4);
     p += bytes;
   }
   if (!state) {
@@ -282,6 +326,7 @@ void BulkEncoder::write(void* out) const {
     varint(state ? kStateFinal : kForcesFinal, 1);
   fixed(kCompute, scalars_.computeSeconds);
   fixed(kWait, scalars_.waitSeconds);
+  return valuesOk;
 }
 
 }  // namespace sphdem::coupling

@@ -13,6 +13,8 @@
 // the frame with protobuf, which then decides (and names) what is wrong with it.
 #include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <span>
 #include <vector>
 
 #include "InterfaceData.hpp"
@@ -28,13 +30,30 @@ struct BulkScalars {
   double reactionX = 0.0, reactionY = 0.0;  // InterfaceForces only
 };
 
+/// One list of ids both as protobuf's packed varints and decoded: the last ids a Channel sent
+/// or received in one kind of message. A solid's interface keeps its particles window after
+/// window, so the next message's ids are usually the same: comparing the bytes (or the ids)
+/// with these replaces decoding (or measuring and encoding) them (perf, 10 k-particle exchange:
+/// the four decodes per window were 7.5 % of the samples, the sender's size pass 2.5 %).
+/// Which message the memo came from does not matter for what is read: a hit is equal bytes,
+/// which decode to equal ids.
+struct IdsMemo {
+  std::vector<std::uint8_t> bytes;                       // the packed field's payload
+  std::shared_ptr<const std::vector<std::int64_t>> ids;  // those bytes decoded; null: empty memo
+};
+/// The last ids of each body (a Channel keeps one for what it sends, one for what it receives).
+struct IdsMemos {
+  IdsMemo state, forces;
+};
+
 /// An Envelope holding an InterfaceState or InterfaceForces, as read by readBulk().
 struct BulkMessage {
   std::uint32_t protocolVersion = 0;
   std::uint64_t sequence = 0;
   int body = 0;  // v1::Envelope::kState or v1::Envelope::kForces
   BulkScalars scalars;
-  std::vector<std::int64_t> ids;  // decoded (varints cannot be read in place)
+  std::span<const std::int64_t> ids;  // decoded (varints cannot be read in place), in idsStorage
+  std::shared_ptr<const std::vector<std::int64_t>> idsStorage;  // shared with an IdsMemo on a hit
   // State: x, y, vx, vy, radius. Forces: fx, fy in the first two. Each points into the frame.
   DoubleArray arrays[5];
 
@@ -48,22 +67,28 @@ struct BulkMessage {
 /// for anything else: another body, an unknown field, an array sent unpacked or in two parts,
 /// both bodies, or bytes that are not valid protobuf. On true, `out` says what protobuf's
 /// parse of the same bytes says (the fuzz target fuzz_envelope checks this), its arrays
-/// pointing into `data`, which must outlive it.
-bool readBulk(const void* data, std::size_t size, BulkMessage& out);
+/// pointing into `data`, which must outlive it. With a `memo`, ids whose bytes are the memo's
+/// (for that body) are taken from it instead of decoded, and other ids, once decoded, become it.
+bool readBulk(const void* data, std::size_t size, BulkMessage& out,
+              IdsMemos* memo = nullptr);
 
 /// The Envelope {protocol_version, sequence, state or forces} that protobuf's SerializeToArray
 /// writes, byte for byte, written from the arrays where they are: the scalars come from
 /// `scalars` (the view's time and reactions are not used), the arrays from the view, which
-/// must be of equal length (validate()) and outlive the encoder.
+/// must be of equal length (validate()) and outlive the encoder. With a `memo` (which must
+/// outlive the encoder too), ids equal to the memo's are written as its bytes; other ids are
+/// encoded once into it and copied from there.
 class BulkEncoder {
  public:
   BulkEncoder(std::uint32_t version, std::uint64_t sequence, const BulkScalars& scalars,
-              const InterfaceStateView& state);
+              const InterfaceStateView& state, IdsMemo* memo = nullptr);
   BulkEncoder(std::uint32_t version, std::uint64_t sequence, const BulkScalars& scalars,
-              const InterfaceForcesView& forces);
+              const InterfaceForcesView& forces, IdsMemo* memo = nullptr);
   std::size_t size() const { return size_; }
-  /// Writes exactly size() bytes at `out`.
-  void write(void* out) const;
+  /// Writes exactly size() bytes at `out`. Returns false if an array value is not finite or
+  /// a radius not > 0 (checked as the arrays are copied: copyChecked); the bytes are written
+  /// all the same, and validateValues() says which value it was.
+  bool write(void* out) const;
 
  private:
   std::uint32_t version_;
@@ -71,10 +96,11 @@ class BulkEncoder {
   BulkScalars scalars_;
   int body_;
   std::span<const std::int64_t> ids_;
+  const IdsMemo* idsFrom_ = nullptr;  // the ids' bytes, when they come from a memo
   DoubleArray arrays_[5];
   std::size_t arrayCount_ = 0;
   std::size_t idsBytes_ = 0, bodyBytes_ = 0, size_ = 0;
-  void measure();
+  void measure(IdsMemo* memo);
 };
 
 }  // namespace sphdem::coupling

@@ -175,17 +175,24 @@ void Participant::writeState(const InterfaceState& state) {
   s.time = time();
   InterfaceStateView v = view(state);
   v.time = s.time;
-  validate(v, std::string("local solid (") + options_.name + ")");  // what is sent
+  const std::string local = std::string("local solid (") + options_.name + ")";
+  validateShape(v, local);  // what is sent; the values are checked as they are encoded
   countCompute();
   s.computeSeconds = sinceLast_.computeSeconds;
   s.waitSeconds = sinceLast_.waitSeconds;
   // Encoded from the state's arrays where they are (InterfaceWire.hpp): no copy of the state.
-  channel_->sendState(s, v);
+  if (!channel_->sendState(s, v)) failValues(v, local);
   stateIds_ = state.ids;
   phase_ = Phase::AwaitForces;
 }
 
 InterfaceForces Participant::readForces() {
+  InterfaceForces f;
+  readForces(f);
+  return f;
+}
+
+void Participant::readForces(InterfaceForces& into) {
   if (options_.role != Role::Solid)
     throw CouplingError("Participant '" + options_.name + "': readForces() is the solid's call");
   expectPhase(Phase::AwaitForces, "readForces()");
@@ -197,12 +204,18 @@ InterfaceForces Participant::readForces() {
     throw CouplingError("InterfaceForces from the coupler: window " + std::to_string(m.window()) +
                         ", expected " + std::to_string(window_));
   const InterfaceForcesView v = r.forcesView();
-  validate(v, stateIds_, "coupler");  // checked in the frame, then copied out once
+  validateShape(v, stateIds_, "coupler");
+  if (!r.copyTo(into)) failValues(v, "coupler");  // the values checked as they are copied out
   phase_ = Phase::Stepping;
-  return r.toForces();
 }
 
 InterfaceState Participant::readState() {
+  InterfaceState s;
+  readState(s);
+  return s;
+}
+
+void Participant::readState(InterfaceState& into) {
   if (options_.role != Role::Fluid)
     throw CouplingError("Participant '" + options_.name + "': readState() is the fluid's call");
   expectPhase(Phase::WindowStart, "readState()");
@@ -214,11 +227,10 @@ InterfaceState Participant::readState() {
     throw CouplingError("InterfaceState from the coupler: window " + std::to_string(m.window()) +
                         ", expected " + std::to_string(window_));
   const InterfaceStateView v = r.stateView();
-  validate(v, "coupler");  // checked in the frame, then copied out once
-  InterfaceState s = r.toState();
-  stateIds_ = s.ids;
+  validateShape(v, "coupler");
+  if (!r.copyTo(into)) failValues(v, "coupler");  // the values checked as they are copied out
+  stateIds_ = into.ids;
   phase_ = Phase::Stepping;
-  return s;
 }
 
 void Participant::writeForces(const InterfaceForces& forces) {
@@ -233,11 +245,12 @@ void Participant::writeForces(const InterfaceForces& forces) {
   InterfaceForcesView v = view(forces);
   v.window = s.window;
   v.time = s.time;
-  validate(v, stateIds_, std::string("local fluid (") + options_.name + ")");  // what is sent
+  const std::string local = std::string("local fluid (") + options_.name + ")";
+  validateShape(v, stateIds_, local);  // what is sent; the values are checked as they are encoded
   countCompute();
   s.computeSeconds = sinceLast_.computeSeconds;
   s.waitSeconds = sinceLast_.waitSeconds;
-  channel_->sendForces(s, v);  // from the arrays where they are
+  if (!channel_->sendForces(s, v)) failValues(v, local);  // from the arrays where they are
   noteExchange();
   windowDone();
 }

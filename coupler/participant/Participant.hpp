@@ -81,6 +81,10 @@ class Participant {
   InterfaceForces readForces();
   /// Fluid: the solid's interface state for this window.
   InterfaceState readState();
+  /// The same into the struct of the last window: its arrays are overwritten in place when the
+  /// length is unchanged (no allocation). What the coupled solvers call each window.
+  void readForces(InterfaceForces& into);
+  void readState(InterfaceState& into);
   /// Fluid: sends the window-averaged forces, in the ids and order of readState().
   void writeForces(const InterfaceForces& forces);
   /// Moves time on by dt (at most maxTimeStepSize()). Every heartbeat interval it also sends a

@@ -143,7 +143,7 @@ RunSummary runCoupled(const SolidCase& c, const config::CaseFile& file,
         state.radius = view.radius;
         participant.writeState(state);
         // 4. The fluid's window-averaged forces, held over the window.
-        forces = participant.readForces();
+        participant.readForces(forces);  // into last window's arrays
         solver.setExternalForces(forces.ids, forces.fx, forces.fy);
       }
       if (samples.due(solver.time())) {

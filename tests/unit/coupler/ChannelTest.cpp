@@ -67,7 +67,7 @@ TEST(Channel, ForwardKeepsTheBytesAndAppliesTheChanges) {
 
   v1::Envelope changes;
   changes.mutable_state()->set_final_window(true);
-  hub.forward(*in, changes, "fluid");
+  EXPECT_TRUE(hub.forward(*in, changes, "fluid"));
   auto out = receiveWithin(fluid);
   ASSERT_TRUE(out);
   EXPECT_EQ(out->envelope.sequence(), 3u);  // the hub's count to the fluid, not the solid's 4
@@ -83,5 +83,19 @@ TEST(Channel, ForwardKeepsTheBytesAndAppliesTheChanges) {
   EXPECT_TRUE(std::signbit(got.y[1]));
   EXPECT_EQ(got.radius, s.radius);
   EXPECT_EQ(out->envelope.state().compute_s(), 1.5);  // the sender's timing passes through
+
+  // The relay checks the values as it copies them: a NaN velocity or a zero radius anywhere
+  // in the frame, and it says so and sends nothing (the coupler then names the value).
+  for (int field = 0; field < 2; ++field) {
+    v1::Envelope bad = e;
+    if (field == 0) bad.mutable_state()->set_vx(1, std::nan(""));
+    else bad.mutable_state()->set_radius(2, 0.0);
+    solid.send(bad);
+    auto relayed = receiveWithin(hub);
+    ASSERT_TRUE(relayed && relayed->bulk);
+    v1::Envelope none;
+    EXPECT_FALSE(hub.forward(*relayed, none, "fluid"));
+    EXPECT_FALSE(fluid.receive(std::chrono::milliseconds(50)));
+  }
   std::filesystem::remove_all(dir);
 }

@@ -84,7 +84,7 @@ void expectSameAsProtobuf(const std::string& bytes, const BulkMessage& b) {
       if (bits(a[k]) != bits(r.Get(static_cast<int>(k)))) return false;
     return true;
   };
-  auto sameIds = [](const std::vector<std::int64_t>& a, const auto& r) {
+  auto sameIds = [](std::span<const std::int64_t> a, const auto& r) {
     return std::equal(a.begin(), a.end(), r.begin(), r.end());
   };
   if (e.has_state()) {
@@ -188,7 +188,55 @@ TEST(InterfaceWire, ReaderSaysWhatProtobufSays) {
   expectSameAsProtobuf(forwarded, b);
   EXPECT_EQ(b.sequence, 3u);
   EXPECT_TRUE(b.scalars.finalWindow);
-  EXPECT_EQ(b.ids, s.ids);
+  EXPECT_TRUE(std::equal(b.ids.begin(), b.ids.end(), s.ids.begin(), s.ids.end()));
+}
+
+TEST(InterfaceWire, IdsMemoGivesTheSameBytesAndIds) {
+  // A Channel keeps the last ids it sent and received (IdsMemo); whatever the memo holds, the
+  // bytes written and the ids read must be those without it.
+  InterfaceState s = sampleState(300);
+  BulkScalars sc;
+  sc.window = 4;
+  sc.time = 0.5;
+  auto encode = [&](IdsMemo* memo) {
+    BulkEncoder enc(kProtocolVersion, 11, sc, view(s), memo);
+    std::string out(enc.size(), '\0');
+    enc.write(out.data());
+    return out;
+  };
+  IdsMemo sent;
+  const std::string plain = encode(nullptr);
+  EXPECT_EQ(encode(&sent), plain);  // empty memo: encoded into it
+  ASSERT_TRUE(sent.ids);
+  EXPECT_EQ(*sent.ids, s.ids);
+  EXPECT_EQ(encode(&sent), plain);  // the same ids: its bytes
+  IdsMemos received;
+  BulkMessage first, again;
+  ASSERT_TRUE(readBulk(plain.data(), plain.size(), first, &received));
+  ASSERT_TRUE(readBulk(plain.data(), plain.size(), again, &received));
+  EXPECT_EQ(again.idsStorage, received.state.ids);  // the second read took the memo's ids
+  EXPECT_TRUE(std::equal(again.ids.begin(), again.ids.end(), s.ids.begin(), s.ids.end()));
+  expectSameAsProtobuf(plain, again);
+  EXPECT_FALSE(received.forces.ids);  // a state leaves the forces' memo alone
+  // Other ids (one changed, one fewer), with the memo holding the old ones: read and written
+  // as they are, and remembered in their place.
+  s.ids[150] += 1;
+  s.ids.pop_back();
+  s.x.pop_back();
+  s.y.pop_back();
+  s.vx.pop_back();
+  s.vy.pop_back();
+  s.radius.pop_back();
+  const std::string changed = encode(nullptr);
+  EXPECT_EQ(encode(&sent), changed);
+  EXPECT_EQ(*sent.ids, s.ids);
+  BulkMessage third;
+  ASSERT_TRUE(readBulk(changed.data(), changed.size(), third, &received));
+  expectSameAsProtobuf(changed, third);
+  EXPECT_EQ(third.idsStorage, received.state.ids);
+  EXPECT_TRUE(std::equal(third.ids.begin(), third.ids.end(), s.ids.begin(), s.ids.end()));
+  // The message read before still holds its own ids.
+  EXPECT_EQ(again.ids.size(), 300u);
 }
 
 TEST(InterfaceWire, ReaderLeavesWhatItDoesNotKnowToProtobuf) {

@@ -4,6 +4,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
+#include <vector>
 
 #include "InterfaceData.hpp"
 #include "Participant.hpp"
@@ -120,4 +122,55 @@ TEST(InterfaceValidation, BitTestsAgreeWithTheFloatingPointDefinitions) {
   EXPECT_EQ(messageOf(), "");
   s.ids = {3, 1, 3};
   EXPECT_NE(messageOf().find("particle id 3 appears more than once"), std::string::npos);
+}
+
+// The sides and the coupler check the values while they copy them (copyChecked, in 4 KiB
+// chunks): its answer must be validateValues()' for a bad value anywhere, at either edge of a
+// chunk or in the short last one, and the copy must be exact whatever the answer.
+TEST(InterfaceValidation, CheckedCopyAgreesWithValidateValues) {
+  const std::size_t n = 1300;  // two full chunks of 512 and a short one
+  InterfaceState s;
+  s.ids.resize(n);
+  for (std::size_t k = 0; k < n; ++k) s.ids[k] = static_cast<std::int64_t>(3 * k + 1);
+  s.x.assign(n, 0.25);
+  s.y.assign(n, -0.0);
+  s.vx.assign(n, 4.9e-324);
+  s.vy.assign(n, -1e308);
+  s.radius.assign(n, 1e-3);
+  auto valuesValid = [&] {
+    try {
+      validateValues(view(s), "solid");
+    } catch (const CouplingError&) {
+      return false;
+    }
+    return true;
+  };
+  InterfaceState out;
+  ASSERT_TRUE(copyArraysChecked(view(s), out));
+  ASSERT_TRUE(valuesValid());
+  for (std::size_t at : {std::size_t{0}, std::size_t{511}, std::size_t{512}, std::size_t{1023},
+                         std::size_t{1024}, n - 1}) {
+    for (double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL}) {
+      s.vx[at] = bad;
+      EXPECT_FALSE(copyArraysChecked(view(s), out)) << at << " " << bad;
+      EXPECT_FALSE(valuesValid());
+      EXPECT_EQ(std::memcmp(out.vx.data(), s.vx.data(), 8 * n), 0);  // copied all the same
+      s.vx[at] = 4.9e-324;
+    }
+    for (double bad : {0.0, -0.0, -1.0, HUGE_VAL}) {  // a radius must also be > 0
+      s.radius[at] = bad;
+      EXPECT_FALSE(copyArraysChecked(view(s), out)) << at << " " << bad;
+      EXPECT_FALSE(valuesValid());
+      s.radius[at] = 1e-3;
+    }
+  }
+  EXPECT_TRUE(copyArraysChecked(view(s), out));
+  EXPECT_EQ(out.ids, s.ids);
+  EXPECT_EQ(out.radius, s.radius);
+  // The same check at an odd address (inside a received frame).
+  std::vector<unsigned char> frame(8 * n + 1), copy(8 * n + 1);
+  std::memcpy(frame.data() + 1, s.y.data(), 8 * n);
+  EXPECT_TRUE(copyChecked(copy.data() + 1, frame.data() + 1, n));
+  EXPECT_FALSE(copyChecked(copy.data() + 1, frame.data() + 1, n, true));  // -0.0 is not > 0
+  EXPECT_EQ(std::memcmp(copy.data() + 1, frame.data() + 1, 8 * n), 0);
 }
