@@ -7,6 +7,12 @@ add_library(sphdem_participant
   participant/Participant.cpp)
 target_include_directories(sphdem_participant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/participant)
 target_link_libraries(sphdem_participant PUBLIC sphdem_proto PRIVATE cppzmq)
+# The checked copies of the interface arrays also compiled for AVX2, picked at run time
+# (InterfaceData.cpp; GCC/Clang target_clones on x86-64, unless -march=native does it anyway).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang"
+   AND NOT SPHDEM_NATIVE)
+  target_compile_definitions(sphdem_participant PRIVATE SPHDEM_CHECK_CLONES)
+endif()
 
 # sphdem_case_participant: builds a Participant from our case files (for fluid_sph, solid_dem).
 add_library(sphdem_case_participant adapter/CaseParticipant.cpp)

@@ -115,18 +115,49 @@ void validate(const WindowSchedule& w, const std::string& from) {
                         "; it must be in [0, " + number(kMaxTimeoutSeconds) + "] s");
 }
 
-bool copyChecked(void* dst, const void* src, std::size_t n, bool positive) {
-  constexpr std::size_t kChunk = 512;  // doubles: 4 KiB
-  auto* out = static_cast<unsigned char*>(dst);
-  const auto* in = static_cast<const unsigned char*>(src);
+// The checked copies are also compiled for AVX2, picked at run time (GCC/Clang target_clones,
+// as fluid_sph's neighbour loops; coupler/CMakeLists.txt sets SPHDEM_CHECK_CLONES on x86-64).
+#if defined(SPHDEM_CHECK_CLONES)
+#define SPHDEM_CHECK_CLONES_ATTR __attribute__((target_clones("avx2", "default")))
+#else
+#define SPHDEM_CHECK_CLONES_ATTR
+#endif
+
+namespace {
+
+/// Finite values: each one loaded, stored and tested in one vectorised loop.
+SPHDEM_CHECK_CLONES_ATTR bool copyFinite(unsigned char* out, const unsigned char* in,
+                                         std::size_t n) {
+  std::uint32_t bad = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t bits;
+    std::memcpy(&bits, in + 8 * i, 8);
+    std::memcpy(out + 8 * i, &bits, 8);
+    bad |= (static_cast<std::uint32_t>(bits >> 32) & kExponentBits) == kExponentBits;
+  }
+  return bad == 0;
+}
+
+/// Finite values > 0: the test of allFinitePositive() does not vectorise fused with the copy,
+/// so each 4 KiB chunk is copied, then tested while it is in L1.
+SPHDEM_CHECK_CLONES_ATTR bool copyFinitePositive(unsigned char* out, const unsigned char* in,
+                                                 std::size_t n) {
+  constexpr std::size_t kChunk = 512;  // doubles
   bool ok = true;
   for (std::size_t k = 0; k < n; k += kChunk) {
     const std::size_t m = std::min(kChunk, n - k);
     std::memcpy(out + 8 * k, in + 8 * k, 8 * m);
-    const DoubleArray copied = DoubleArray::atBytes(out + 8 * k, m);
-    ok &= positive ? allFinitePositive(copied) : allFinite(copied);
+    ok &= allFinitePositive(DoubleArray::atBytes(out + 8 * k, m));
   }
   return ok;
+}
+
+}  // namespace
+
+bool copyChecked(void* dst, const void* src, std::size_t n, bool positive) {
+  auto* out = static_cast<unsigned char*>(dst);
+  const auto* in = static_cast<const unsigned char*>(src);
+  return positive ? copyFinitePositive(out, in, n) : copyFinite(out, in, n);
 }
 
 namespace {
