@@ -73,9 +73,15 @@ loadavg() { cut -d' ' -f1-3 /proc/loadavg; }
 cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs || true)
 echo "machine: ${cpu:-unknown CPU}, $(nproc) cores, load average $(loadavg)"
 declare -A load_before load_after wall
-# Passive OpenMP waiting (see bench_solid.sh): spinning threads collapse 2-thread throughput
-# whenever another process is runnable.
-export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
+# OpenMP waiting: a short spin, then sleep. GCC's default spin (300 000 rounds, ~ms) collapses
+# 2-thread throughput whenever another process is runnable (solid_dem/README.md); passive
+# waiting sleeps at every barrier, and at 20 k fluid particles (a 2-thread step ~1.6 ms, 6
+# barriers) that left the cores 14 % idle (/proc/stat). GOMP_SPINCOUNT=3000, alternating runs,
+# quiet VM: fluid 20 k on 2 threads 12.4-12.6 M against 12.0-12.1 M passive; solid 10 k 24-29 M
+# against 21 M. A caller's OMP_WAIT_POLICY or GOMP_SPINCOUNT is kept.
+if [ -z "${OMP_WAIT_POLICY:-}" ] && [ -z "${GOMP_SPINCOUNT:-}" ]; then
+  export GOMP_SPINCOUNT=3000
+fi
 
 run_part() {  # name, command...
   local name=$1; shift
@@ -132,6 +138,7 @@ doc = {
     "date_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
     "commit": commit, "build": build,
     "omp_wait_policy": os.environ.get("OMP_WAIT_POLICY"),
+    "gomp_spincount": os.environ.get("GOMP_SPINCOUNT"),
     "parts": parts,
 }
 def speedups(rows, key):
@@ -162,7 +169,8 @@ json.dump(doc, open(os.path.join(out, "bench.json"), "w"), indent=1)
 
 def fmt(v, spec):
     return "null" if v is None else format(v, spec)
-print(f"\nmachine: {cpu}, {cores} cores; commit {commit}; OMP_WAIT_POLICY={doc['omp_wait_policy']}")
+print(f"\nmachine: {cpu}, {cores} cores; commit {commit}; OMP_WAIT_POLICY={doc['omp_wait_policy']}"
+      f", GOMP_SPINCOUNT={doc['gomp_spincount']}")
 for name, p in parts.items():
     print(f"  {name:9s} {p['wall_s']:5.0f} s, load average before {p['load_average_before']}"
           f" after {p['load_average_after']}")

@@ -4,10 +4,14 @@
 # fluid particle, bytes per particle (capacities of the particle arrays, scratch, cell grid and
 # neighbour list) and particle-steps per CPU second; writes runs/bench/fluid.json.
 # BENCH_FLUID=path overrides the binary. Extra arguments go to bench_fluid (e.g. --sizes 20000
-# --particle-steps 1e7, --checksum). On a shared machine, OMP_WAIT_POLICY=passive keeps idle
-# threads from spinning against other processes.
+# --particle-steps 1e7, --checksum). OpenMP threads spin briefly before sleeping
+# (GOMP_SPINCOUNT=3000, as scripts/bench.sh, which says why) unless OMP_WAIT_POLICY or
+# GOMP_SPINCOUNT is set.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+if [ -z "${OMP_WAIT_POLICY:-}" ] && [ -z "${GOMP_SPINCOUNT:-}" ]; then
+  export GOMP_SPINCOUNT=3000
+fi
 BIN=${BENCH_FLUID:-build/fluid_sph/bench_fluid}
 mkdir -p runs/bench
 echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(nproc) cores," \

@@ -23,7 +23,10 @@ if awk -v l="$load" 'BEGIN { exit !(l > 0.5) }'; then
 fi
 json=()
 [[ " $* " == *" --json "* ]] || { mkdir -p runs/bench; json=(--json runs/bench/solid.json); }
-# Passive waiting: with the default spinning, one other runnable process on the machine (the
-# coupled stack runs three) stalls every barrier; with 127 k particles a phase lasts ~1 ms, so
-# sleeping threads cost nothing measurable when the cores are free.
-OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive} exec "$exe" "${json[@]}" "$@"
+# A short spin before sleeping (as scripts/bench.sh, which says why): GCC's default spinning
+# stalls every barrier when another process is runnable; passive waiting sleeps at each one.
+# A caller's OMP_WAIT_POLICY or GOMP_SPINCOUNT is kept.
+if [ -z "${OMP_WAIT_POLICY:-}" ] && [ -z "${GOMP_SPINCOUNT:-}" ]; then
+  export GOMP_SPINCOUNT=3000
+fi
+exec "$exe" "${json[@]}" "$@"
