@@ -5,6 +5,8 @@
 // is a CouplingError; anything else (a crash, a sanitizer report, another exception, a message
 // that does not survive a re-encode, bytes readBulk accepts but reads otherwise than protobuf,
 // or an in-place re-encode that is not protobuf's bytes) is a finding.
+#include <google/protobuf/io/coded_stream.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
@@ -19,6 +21,7 @@
 #include "Protocol.hpp"
 
 using namespace sphdem::coupling;
+using google::protobuf::io::CodedOutputStream;
 
 namespace {
 
@@ -143,7 +146,23 @@ void checkBulkAgainstProtobuf(const BulkMessage& b, const v1::Envelope& e) {
     if (v.fx.size() != v.ids.size() || v.fy.size() != v.ids.size()) return;
     mine = encoded(b, s, v);
   }
-  if (mine != e.SerializeAsString()) finding("the in-place encoding differs from protobuf's");
+  // The encoder pads the sequence (kSequenceBytes, for a relay's restamp in place); protobuf
+  // must read its bytes as the same message, and with the sequence written shortest they must
+  // be protobuf's own.
+  v1::Envelope back;
+  if (!back.ParseFromString(mine) || back.SerializeAsString() != e.SerializeAsString())
+    finding("protobuf reads the in-place encoding otherwise");
+  BulkMessage again;
+  if (!readBulk(mine.data(), mine.size(), again)) finding("readBulk refuses the encoder's bytes");
+  std::string shortest = mine;
+  if (again.sequenceBytes > 0) {
+    std::uint8_t v[10];
+    const std::size_t width = CodedOutputStream::VarintSize64(again.sequence);
+    (void)writePaddedVarint(v, width, again.sequence);
+    shortest = mine.substr(0, again.sequenceAt) + std::string(reinterpret_cast<char*>(v), width) +
+               mine.substr(again.sequenceAt + again.sequenceBytes);
+  }
+  if (shortest != e.SerializeAsString()) finding("the in-place encoding differs from protobuf's");
 }
 
 }  // namespace

@@ -83,24 +83,28 @@ InterfaceForces makeForces(const InterfaceState& s) {
 }
 
 /// The bytes the coupled path puts on the wire for one message (an Envelope as Channel sends
-/// it, with a version, a sequence number and the timing fields set).
+/// it: BulkEncoder, with a version, a padded sequence number and the timing fields set).
+template <class View>
+std::string wire(BulkScalars sc, const View& v) {
+  sc.window = 1;
+  sc.computeSeconds = 1e-3;
+  sc.waitSeconds = 1e-3;
+  BulkEncoder e(kProtocolVersion, 1000000, sc, v);
+  std::string out(e.size(), '\0');
+  (void)e.write(out.data());
+  return out;
+}
 std::string wireState(const InterfaceState& s) {
-  v1::Envelope e;
-  e.set_protocol_version(kProtocolVersion);
-  e.set_sequence(1000000);
-  toMessage(s, *e.mutable_state());
-  e.mutable_state()->set_compute_s(1e-3);
-  e.mutable_state()->set_wait_s(1e-3);
-  return e.SerializeAsString();
+  BulkScalars sc;
+  sc.time = s.time;
+  return wire(sc, view(s));
 }
 std::string wireForces(const InterfaceForces& f) {
-  v1::Envelope e;
-  e.set_protocol_version(kProtocolVersion);
-  e.set_sequence(1000000);
-  toMessage(f, *e.mutable_forces());
-  e.mutable_forces()->set_compute_s(1e-3);
-  e.mutable_forces()->set_wait_s(1e-3);
-  return e.SerializeAsString();
+  BulkScalars sc;
+  sc.time = f.time;
+  sc.reactionX = f.reactionX;
+  sc.reactionY = f.reactionY;
+  return wire(sc, view(f));
 }
 
 struct Stats {

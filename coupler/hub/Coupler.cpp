@@ -290,9 +290,10 @@ bool Coupler::relayTo(const std::string& peer, Received& r, bool last) {
 void Coupler::runWindow(std::uint64_t n) {
   if (checkpointDue(n)) awaitCheckpoints(n);
   const bool last = n + 1 == windows_;
-  // The messages are checked inside the frames they came in and passed on as those bytes
-  // (perf, 10 k particles: copying them out and encoding them again was most of the hub's
-  // time); only an exchange record copies them out.
+  // The messages are checked inside the frames they came in and passed on as those frames,
+  // their sequence restamped in place (perf, 10 k particles: copying them out and encoding them
+  // again was most of the hub's time; 100 k: then the copy to append a tail); only an exchange
+  // record copies them out. A frame passed on is gone: what is read from it comes first.
   // 1. solid -> coupler: the interface state at t_n.
   Received in = receiveFrom("solid", v1::Envelope::kState, "InterfaceState");
   auto relayStart = Clock::now();
@@ -309,10 +310,10 @@ void Coupler::runWindow(std::uint64_t n) {
   const std::string solid = "solid (" + solidName_ + ")";
   validateShape(stateArrays, solid);
   if (!in.bulk) validateValues(stateArrays, solid);  // parsed by protobuf: not in the frame
-  // 2. coupler -> fluid; the values in the frame are checked as they are relayed.
-  if (!relayTo("fluid", in, last)) failValues(stateArrays, solid);
   if (record_) state_ = in.toState();
   stateIds_.assign(stateArrays.ids.begin(), stateArrays.ids.end());
+  // 2. coupler -> fluid; the values in the frame are checked as they are relayed.
+  if (!relayTo("fluid", in, last)) failValues(stateArrays, solid);
   double relay = std::chrono::duration<double>(Clock::now() - relayStart).count();
   // 3. fluid -> coupler: window-averaged forces; the ids must be the state's.
   Received out = receiveFrom("fluid", v1::Envelope::kForces, "InterfaceForces");
@@ -335,14 +336,12 @@ void Coupler::runWindow(std::uint64_t n) {
   w.residual = std::hypot(w.forceX + forces.reaction_x(), w.forceY + forces.reaction_y());
   w.interfaceParticles = stateIds_.size();
   largestResidual_ = std::max(largestResidual_, w.residual);
+  if (record_) forces_ = out.toForces();
   // 4. coupler -> solid; the values checked as they are relayed.
   if (!relayTo("solid", out, last)) failValues(forceArrays, fluid);
   relay += std::chrono::duration<double>(Clock::now() - relayStart).count();
   w.relaySeconds = relay;
-  if (record_) {
-    forces_ = out.toForces();
-    record_->append(w, state_, forces_);
-  }
+  if (record_) record_->append(w, state_, forces_);
   if (onWindow_) onWindow_(w);
 }
 

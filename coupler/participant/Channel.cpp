@@ -141,10 +141,20 @@ void setScalars(const BulkMessage& b, v1::Envelope& e) {
 
 }  // namespace
 
+namespace {
+void expectArrays(const Received& r) {
+  if (r.forwardedInPlace)
+    throw std::logic_error("Received: the message's frame was forwarded in place; its arrays "
+                           "must be read before Channel::forward");
+}
+}  // namespace
+
 InterfaceStateView Received::stateView() const {
+  expectArrays(*this);
   return bulk ? bulk->stateView() : view(envelope.state());
 }
 InterfaceForcesView Received::forcesView() const {
+  expectArrays(*this);
   return bulk ? bulk->forcesView() : view(envelope.forces());
 }
 
@@ -254,10 +264,33 @@ bool Channel::send(v1::Envelope& e, const std::string& to, bool dontWait) {
   return sendFrame(frame, bodyName(e), to, dontWait);
 }
 
-bool Channel::forward(const Received& r, v1::Envelope& changes, const std::string& to) {
-  if (!r.frame) throw std::logic_error("Channel::forward: the message has no frame (not from receive())");
+bool Channel::forward(Received& r, v1::Envelope& changes, const std::string& to) {
+  if (!r.frame || r.forwardedInPlace)
+    throw std::logic_error("Channel::forward: the message has no frame (not from receive(), or "
+                           "forwarded already)");
+  const std::uint64_t sequence = sentSequence_[to] + 1;
+  if (r.bulk && r.bulk->protocolVersion == kProtocolVersion && r.bulk->sequenceBytes > 0 &&
+      changes.body_case() == v1::Envelope::BODY_NOT_SET && r.frame.use_count() == 1) {
+    // In place (perf, 100 k-particle exchange on one CPU: the copy was the coupler's largest
+    // cost, and its fresh 4 MB frame the page faults): check, restamp, send the frame itself.
+    const BulkMessage& b = *r.bulk;
+    auto* bytes = static_cast<std::uint8_t*>(r.frame->data());
+    const bool state = b.body == v1::Envelope::kState;
+    bool valuesOk = true;
+    for (std::size_t k = 0; k < (state ? 5u : 2u); ++k)
+      valuesOk &= allValuesOk(b.arrays[k], state && k == 4);
+    if (!valuesOk) return false;
+    if (b.sequenceAt + b.sequenceBytes <= r.frame->size() &&
+        writePaddedVarint(bytes + b.sequenceAt, b.sequenceBytes, sequence)) {
+      r.forwardedInPlace = true;
+      sendFrame(*r.frame, bodyName(r.envelope), to, false);
+      r.bulk.reset();
+      r.frame.reset();
+      return true;
+    }
+  }
   changes.set_protocol_version(kProtocolVersion);
-  changes.set_sequence(sentSequence_[to] + 1);
+  changes.set_sequence(sequence);
   const std::size_t head = r.frame->size(), tail = changes.ByteSizeLong();
   zmq::message_t frame(head + tail);
   auto* out = static_cast<std::uint8_t*>(frame.data());

@@ -32,8 +32,10 @@ struct Received {
   /// The message. For an InterfaceState or InterfaceForces read in place (`bulk`), every
   /// field but the arrays: read those with stateView() / forcesView().
   v1::Envelope envelope;
-  std::shared_ptr<const zmq::message_t> frame;  // the bytes it came as (for Channel::forward)
-  std::optional<BulkMessage> bulk;              // the arrays, in `frame` (InterfaceWire.hpp)
+  std::shared_ptr<zmq::message_t> frame;  // the bytes it came as (for Channel::forward)
+  std::optional<BulkMessage> bulk;        // the arrays, in `frame` (InterfaceWire.hpp)
+  /// Channel::forward passed `frame` itself on: the arrays are gone, and asking for them throws.
+  bool forwardedInPlace = false;
 
   /// The arrays of the InterfaceState / InterfaceForces body, wherever they are.
   InterfaceStateView stateView() const;
@@ -78,7 +80,11 @@ class Channel {
   /// write false or 0): for that, send() the decoded envelope. For a message read in place
   /// (`r.bulk`) the array values are checked as they are copied, as sendState() checks them:
   /// false, nothing sent, if one is wrong. Other messages are copied unchecked (true).
-  bool forward(const Received& r, v1::Envelope& changes, const std::string& to);
+  /// When `changes` sets no body field and the frame's one sequence varint has room for this
+  /// channel's sequence (BulkEncoder pads it: kSequenceBytes), the values are checked where
+  /// they are, the sequence is overwritten in place and the frame itself is sent, with no copy:
+  /// `r` then has no arrays (r.forwardedInPlace), so read what you need from it first.
+  bool forward(Received& r, v1::Envelope& changes, const std::string& to);
   /// Waits at most `timeout` for one message. Returns nullopt on timeout. An InterfaceState
   /// or InterfaceForces in a plain encoding is read in place (Received::bulk); any other
   /// message is parsed by protobuf. Throws

@@ -154,6 +154,10 @@ SPHDEM_CHECK_CLONES_ATTR bool copyFinitePositive(unsigned char* out, const unsig
 
 }  // namespace
 
+bool allValuesOk(const DoubleArray& a, bool positive) {
+  return positive ? allFinitePositive(a) : allFinite(a);
+}
+
 bool copyChecked(void* dst, const void* src, std::size_t n, bool positive) {
   auto* out = static_cast<unsigned char*>(dst);
   const auto* in = static_cast<const unsigned char*>(src);

@@ -140,6 +140,8 @@ inline void copyArrays(const InterfaceForcesView& v, InterfaceForces& f) {
 /// copied. (perf, 10 k-particle exchange: checking the arrays separately, in the sender, the
 /// coupler and the receiver, was 10 % of the samples, as much as the copies themselves.)
 bool copyChecked(void* dst, const void* src, std::size_t n, bool positive = false);
+/// The same test without a copy: every value finite (with `positive`, also > 0).
+bool allValuesOk(const DoubleArray& a, bool positive = false);
 
 /// The arrays of `v` into `s` as copyArrays() does, the values checked on the way
 /// (copyChecked; radius > 0): false if one is not finite (or a radius not > 0).

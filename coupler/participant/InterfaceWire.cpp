@@ -177,7 +177,22 @@ bool readBody(CodedInputStream& in, const std::uint8_t* base, int body, BulkMess
 
 std::uint64_t bitsOf(double v) { return std::bit_cast<std::uint64_t>(v); }
 
+/// The bytes BulkEncoder gives a sequence: kSequenceBytes, or more for one of 2^35 or above.
+std::size_t sequenceWidth(std::uint64_t sequence) {
+  return std::max<std::size_t>(kSequenceBytes, CodedOutputStream::VarintSize64(sequence));
+}
+
 }  // namespace
+
+bool writePaddedVarint(std::uint8_t* at, std::size_t width, std::uint64_t sequence) {
+  if (width == 0 || width > 10 || CodedOutputStream::VarintSize64(sequence) > width) return false;
+  for (std::size_t k = 0; k + 1 < width; ++k) {
+    at[k] = static_cast<std::uint8_t>((sequence & 0x7f) | 0x80);
+    sequence >>= 7;
+  }
+  at[width - 1] = static_cast<std::uint8_t>(sequence);  // < 0x80: it fits (checked above)
+  return true;
+}
 
 InterfaceStateView BulkMessage::stateView() const {
   return {scalars.time, ids, arrays[0], arrays[1], arrays[2], arrays[3], arrays[4]};
@@ -195,6 +210,7 @@ bool readBulk(const void* data, std::size_t size, BulkMessage& out, IdsMemos* me
   (void)in.PushLimit(static_cast<int>(size));
   out = BulkMessage{};
   unsigned seen = 0;
+  int sequences = 0;
   for (;;) {
     if (in.BytesUntilLimit() == 0) return out.body != 0;  // the end; an Envelope needs a body here
     const std::uint32_t t = in.ReadTag();
@@ -203,7 +219,12 @@ bool readBulk(const void* data, std::size_t size, BulkMessage& out, IdsMemos* me
     if (t == tag(Env::kProtocolVersionFieldNumber, kVarint)) {
       if (!in.ReadVarint32(&out.protocolVersion)) return false;
     } else if (t == tag(Env::kSequenceFieldNumber, kVarint)) {
+      const auto at = static_cast<std::size_t>(in.CurrentPosition());
       if (!in.ReadVarint64(&out.sequence)) return false;
+      // A second one (a relay's tail) replaces the first: then neither is "the" place.
+      const bool first = ++sequences == 1;
+      out.sequenceAt = first ? at : 0;
+      out.sequenceBytes = first ? static_cast<std::size_t>(in.CurrentPosition()) - at : 0;
     } else if ((field == Env::kStateFieldNumber || field == Env::kForcesFieldNumber) &&
                (t & 7) == kLengthDelimited) {
       const int body = field == Env::kStateFieldNumber ? Env::kState : Env::kForces;
@@ -273,7 +294,7 @@ void BulkEncoder::measure(IdsMemo* memo) {
   if (bitsOf(scalars_.waitSeconds) != 0) b += 9;
   bodyBytes_ = b;
   size_ = (version_ != 0 ? 1 + CodedOutputStream::VarintSize32(version_) : 0) +
-          (sequence_ != 0 ? 1 + CodedOutputStream::VarintSize64(sequence_) : 0) + 1 +
+          (sequence_ != 0 ? 1 + sequenceWidth(sequence_) : 0) + 1 +
           CodedOutputStream::VarintSize32(static_cast<std::uint32_t>(bodyBytes_)) + bodyBytes_;
 }
 
@@ -294,7 +315,12 @@ bool BulkEncoder::write(void* out) const {
   };
   const bool state = body_ == Env::kState;
   if (version_ != 0) varint(Env::kProtocolVersionFieldNumber, version_);
-  if (sequence_ != 0) varint(Env::kSequenceFieldNumber, sequence_);
+  if (sequence_ != 0) {  // padded to kSequenceBytes: a relay restamps it in place
+    p = CodedOutputStream::WriteTagToArray(tag(Env::kSequenceFieldNumber, kVarint), p);
+    const std::size_t width = sequenceWidth(sequence_);
+    (void)writePaddedVarint(p, width, sequence_);
+    p += width;
+  }
   head(state ? Env::kStateFieldNumber : Env::kForcesFieldNumber, bodyBytes_);
   if (scalars_.window != 0) varint(kWindow, scalars_.window);
   fixed(kTime, scalars_.time);

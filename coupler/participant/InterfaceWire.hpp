@@ -52,6 +52,9 @@ struct BulkMessage {
   std::uint64_t sequence = 0;
   int body = 0;  // v1::Envelope::kState or v1::Envelope::kForces
   BulkScalars scalars;
+  /// Where the Envelope's `sequence` varint lies in the frame, and its length in bytes (0: no
+  /// sequence, or more than one), so that a relay can stamp its own in place (restampSequence).
+  std::size_t sequenceAt = 0, sequenceBytes = 0;
   std::span<const std::int64_t> ids;  // decoded (varints cannot be read in place), in idsStorage
   std::shared_ptr<const std::vector<std::int64_t>> idsStorage;  // shared with an IdsMemo on a hit
   // State: x, y, vx, vy, radius. Forces: fx, fy in the first two. Each points into the frame.
@@ -72,8 +75,19 @@ struct BulkMessage {
 bool readBulk(const void* data, std::size_t size, BulkMessage& out,
               IdsMemos* memo = nullptr);
 
+/// The width of the `sequence` varint BulkEncoder writes: 5 bytes hold any sequence below
+/// 2^35, so a relay can overwrite it with its own sequence in place instead of copying the
+/// frame to append one (a varint with redundant continuation bytes is valid protobuf; every
+/// parser reads the value).
+inline constexpr std::size_t kSequenceBytes = 5;
+
+/// Writes `sequence` as a varint of exactly `width` bytes at `at` (padded with continuation
+/// bytes). False, writing nothing, if it needs more than `width` bytes (or width > 10).
+bool writePaddedVarint(std::uint8_t* at, std::size_t width, std::uint64_t sequence);
+
 /// The Envelope {protocol_version, sequence, state or forces} that protobuf's SerializeToArray
-/// writes, byte for byte, written from the arrays where they are: the scalars come from
+/// writes, byte for byte except that the sequence is a kSequenceBytes varint (parsed to the
+/// same message), written from the arrays where they are: the scalars come from
 /// `scalars` (the view's time and reactions are not used), the arrays from the view, which
 /// must be of equal length (validate()) and outlive the encoder. With a `memo` (which must
 /// outlive the encoder too), ids equal to the memo's are written as its bytes; other ids are

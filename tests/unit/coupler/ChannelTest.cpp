@@ -6,10 +6,12 @@
 
 #include <cmath>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 
 #include "Channel.hpp"
 #include "InterfaceData.hpp"
+#include "InterfaceWire.hpp"
 #include "Messages.hpp"
 
 using namespace sphdem::coupling;
@@ -97,5 +99,96 @@ TEST(Channel, ForwardKeepsTheBytesAndAppliesTheChanges) {
     EXPECT_FALSE(hub.forward(*relayed, none, "fluid"));
     EXPECT_FALSE(fluid.receive(std::chrono::milliseconds(50)));
   }
+  std::filesystem::remove_all(dir);
+}
+
+// Channel::forward passes the frame itself on when it can stamp its sequence in place (our
+// encoder pads it to kSequenceBytes; a body change or a varint too short for the relay's
+// sequence takes the copy with a tail instead). The receiver must read the same message
+// either way, with the relay's sequence.
+TEST(Channel, ForwardInPlaceRestampsTheSequence) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("sphdem_channel_inplace_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string endpoint = "ipc://" + (dir / "c.sock").string();
+  Channel hub(Channel::Kind::Router, endpoint);
+  Channel solid(Channel::Kind::Dealer, endpoint, "solid");
+  Channel fluid(Channel::Kind::Dealer, endpoint, "fluid");
+  v1::Envelope hello;
+  hello.mutable_heartbeat()->set_time(0);
+  fluid.send(hello);
+  ASSERT_TRUE(receiveWithin(hub));
+
+  InterfaceState s;
+  s.ids = {4, 8, 15, 16, 23, 42};
+  s.x = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6};
+  s.y = {1, 2, 3, 4, 5, 6};
+  s.vx = {0, -0.0, 1e-300, 2, 3, 4};
+  s.vy = {-1, -2, -3, -4, -5, -6};
+  s.radius = {1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3};
+  BulkScalars sc;
+  sc.window = 3;
+  sc.time = 0.75;
+  sc.computeSeconds = 0.5;
+  auto expectDelivered = [&](std::uint64_t sequence) {
+    auto got = receiveWithin(fluid);
+    ASSERT_TRUE(got && got->bulk);
+    EXPECT_EQ(got->envelope.sequence(), sequence);
+    const InterfaceState r = got->toState();
+    EXPECT_EQ(r.window, 3u);
+    EXPECT_EQ(r.time, 0.75);
+    EXPECT_EQ(r.ids, s.ids);
+    EXPECT_EQ(r.x, s.x);
+    EXPECT_EQ(r.vx, s.vx);
+    EXPECT_TRUE(std::signbit(r.vx[1]));
+    EXPECT_EQ(r.radius, s.radius);
+    EXPECT_FALSE(r.finalWindow);
+    EXPECT_EQ(got->envelope.state().compute_s(), 0.5);
+  };
+
+  // Our encoding: the frame itself, restamped.
+  ASSERT_TRUE(solid.sendState(sc, view(s)));
+  auto in = receiveWithin(hub);
+  ASSERT_TRUE(in && in->bulk);
+  EXPECT_EQ(in->bulk->sequenceBytes, kSequenceBytes);
+  v1::Envelope none;
+  EXPECT_TRUE(hub.forward(*in, none, "fluid"));
+  EXPECT_TRUE(in->forwardedInPlace);
+  EXPECT_THROW((void)in->stateView(), std::logic_error);  // its arrays went with the frame
+  expectDelivered(1);
+
+  // A body change: the copy with a tail, as before.
+  ASSERT_TRUE(solid.sendState(sc, view(s)));
+  in = receiveWithin(hub);
+  ASSERT_TRUE(in);
+  v1::Envelope last;
+  last.mutable_state()->set_final_window(true);
+  EXPECT_TRUE(hub.forward(*in, last, "fluid"));
+  EXPECT_FALSE(in->forwardedInPlace);
+  auto got = receiveWithin(fluid);
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->envelope.sequence(), 2u);
+  EXPECT_TRUE(got->toState().finalWindow);
+
+  // protobuf's own encoding (a one-byte sequence) once the relay's sequence needs two bytes:
+  // the copy with a tail. 130 heartbeats take the hub's count to the fluid past 127.
+  for (int k = 0; k < 130; ++k) {
+    v1::Envelope hb;
+    hb.mutable_heartbeat()->set_time(k);
+    hub.send(hb, "fluid");
+    ASSERT_TRUE(receiveWithin(fluid));
+  }
+  v1::Envelope plain;
+  toMessage(s, *plain.mutable_state());
+  plain.mutable_state()->set_window(3);
+  plain.mutable_state()->set_time(0.75);
+  plain.mutable_state()->set_compute_s(0.5);
+  solid.send(plain);
+  in = receiveWithin(hub);
+  ASSERT_TRUE(in && in->bulk);
+  EXPECT_EQ(in->bulk->sequenceBytes, 1u);
+  EXPECT_TRUE(hub.forward(*in, none, "fluid"));
+  EXPECT_FALSE(in->forwardedInPlace);
+  expectDelivered(133);
   std::filesystem::remove_all(dir);
 }

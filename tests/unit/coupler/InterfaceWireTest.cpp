@@ -58,6 +58,18 @@ v1::Envelope envelopeOf(const InterfaceState& s, std::uint64_t sequence, double 
   return e;
 }
 
+/// The encoder's bytes with its padded sequence varint (kSequenceBytes, for a relay to restamp
+/// in place) written as protobuf writes it, shortest: then they must be protobuf's bytes.
+std::string unpadSequence(const std::string& bytes) {
+  BulkMessage b;
+  if (!readBulk(bytes.data(), bytes.size(), b) || b.sequenceBytes == 0) return bytes;
+  std::string shortest;
+  StringOutputStream out(&shortest);
+  CodedOutputStream(&out).WriteVarint64(b.sequence);
+  shortest.resize(CodedOutputStream::VarintSize64(b.sequence));
+  return bytes.substr(0, b.sequenceAt) + shortest + bytes.substr(b.sequenceAt + b.sequenceBytes);
+}
+
 std::string encode(const InterfaceState& s, std::uint64_t sequence, double compute, double wait) {
   BulkScalars sc;
   sc.window = s.window;
@@ -139,13 +151,20 @@ struct Writer {
 TEST(InterfaceWire, EncoderWritesProtobufsBytes) {
   for (std::size_t n : {0, 1, 3, 1000}) {
     InterfaceState s = sampleState(n);
-    EXPECT_EQ(encode(s, 42, 1.25e-3, 0.5), envelopeOf(s, 42, 1.25e-3, 0.5).SerializeAsString())
+    const std::string bytes = encode(s, 42, 1.25e-3, 0.5);
+    EXPECT_EQ(unpadSequence(bytes), envelopeOf(s, 42, 1.25e-3, 0.5).SerializeAsString())
         << n << " particles";
+    BulkMessage b;
+    ASSERT_TRUE(readBulk(bytes.data(), bytes.size(), b));
+    EXPECT_EQ(b.sequence, 42u);
+    EXPECT_EQ(b.sequenceBytes, kSequenceBytes);
+    expectSameAsProtobuf(bytes, b);
     // Defaults that proto3 leaves out, and the ones it keeps (-0.0, true).
     s.window = 0;
     s.time = -0.0;
     s.finalWindow = true;
-    EXPECT_EQ(encode(s, 1, 0.0, -0.0), envelopeOf(s, 1, 0.0, -0.0).SerializeAsString());
+    EXPECT_EQ(unpadSequence(encode(s, 1, 0.0, -0.0)),
+              envelopeOf(s, 1, 0.0, -0.0).SerializeAsString());
   }
   InterfaceForces f;
   f.ids = {3, -7, 1LL << 50};
@@ -169,7 +188,27 @@ TEST(InterfaceWire, EncoderWritesProtobufsBytes) {
   f.time = 0.125;
   toMessage(f, *e.mutable_forces());
   e.mutable_forces()->set_compute_s(2.0);
-  EXPECT_EQ(got, e.SerializeAsString());
+  EXPECT_EQ(unpadSequence(got), e.SerializeAsString());
+  // The padded sequence: any value below 2^35 in kSequenceBytes bytes, a larger one as long as
+  // it needs; protobuf reads each as the value.
+  for (std::uint64_t sequence : {std::uint64_t{1}, std::uint64_t{127}, std::uint64_t{128},
+                                 (std::uint64_t{1} << 35) - 1, std::uint64_t{1} << 35,
+                                 ~std::uint64_t{0}}) {
+    InterfaceState one = sampleState(2);
+    const std::string bytes = encode(one, sequence, 0.0, 0.0);
+    v1::Envelope parsed;
+    ASSERT_TRUE(parsed.ParseFromString(bytes));
+    EXPECT_EQ(parsed.sequence(), sequence);
+    BulkMessage b;
+    ASSERT_TRUE(readBulk(bytes.data(), bytes.size(), b));
+    EXPECT_EQ(b.sequenceBytes,
+              std::max<std::size_t>(kSequenceBytes, CodedOutputStream::VarintSize64(sequence)));
+  }
+  std::uint8_t v[10];
+  EXPECT_FALSE(writePaddedVarint(v, 2, 1u << 14));  // needs 3 bytes
+  EXPECT_TRUE(writePaddedVarint(v, 3, 1u << 14));
+  EXPECT_FALSE(writePaddedVarint(v, 0, 0));
+  EXPECT_FALSE(writePaddedVarint(v, 11, 0));
 }
 
 TEST(InterfaceWire, ReaderSaysWhatProtobufSays) {
