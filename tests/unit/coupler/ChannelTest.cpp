@@ -22,21 +22,36 @@ std::optional<Received> receiveWithin(Channel& c, int ms = 3000) {
   return c.receive(std::chrono::milliseconds(ms));
 }
 
+/// A hub and its two peers over ipc in a fresh directory; the fluid has said hello, so the
+/// hub knows its routing id.
+struct Relay {
+  std::filesystem::path dir;
+  std::string endpoint;
+  Channel hub, solid, fluid;
+  explicit Relay(const std::string& name)
+      : dir(std::filesystem::temp_directory_path() /
+            (name + "_" + std::to_string(::getpid()))),
+        endpoint(prepare(dir)),
+        hub(Channel::Kind::Router, endpoint),
+        solid(Channel::Kind::Dealer, endpoint, "solid"),
+        fluid(Channel::Kind::Dealer, endpoint, "fluid") {
+    v1::Envelope hello;
+    hello.mutable_heartbeat()->set_time(0);
+    fluid.send(hello);
+    if (!receiveWithin(hub)) throw std::runtime_error("the hub heard no hello");
+  }
+  ~Relay() { std::filesystem::remove_all(dir); }
+  static std::string prepare(const std::filesystem::path& d) {
+    std::filesystem::create_directories(d);
+    return "ipc://" + (d / "c.sock").string();
+  }
+};
+
 }  // namespace
 
 TEST(Channel, ForwardKeepsTheBytesAndAppliesTheChanges) {
-  const auto dir = std::filesystem::temp_directory_path() / ("sphdem_channel_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::string endpoint = "ipc://" + (dir / "c.sock").string();
-  Channel hub(Channel::Kind::Router, endpoint);
-  Channel solid(Channel::Kind::Dealer, endpoint, "solid");
-  Channel fluid(Channel::Kind::Dealer, endpoint, "fluid");
-
-  // The fluid says hello first so that the router knows its routing id.
-  v1::Envelope hello;
-  hello.mutable_heartbeat()->set_time(0);
-  fluid.send(hello);
-  ASSERT_TRUE(receiveWithin(hub));
+  Relay relay("sphdem_channel");
+  Channel &hub = relay.hub, &solid = relay.solid, &fluid = relay.fluid;
   // The hub has sent the fluid two messages before: the forwarded one must carry 3.
   for (int k = 0; k < 2; ++k) {
     v1::Envelope hb;
@@ -99,7 +114,6 @@ TEST(Channel, ForwardKeepsTheBytesAndAppliesTheChanges) {
     EXPECT_FALSE(hub.forward(*relayed, none, "fluid"));
     EXPECT_FALSE(fluid.receive(std::chrono::milliseconds(50)));
   }
-  std::filesystem::remove_all(dir);
 }
 
 // Channel::forward passes the frame itself on when it can stamp its sequence in place (our
@@ -107,17 +121,8 @@ TEST(Channel, ForwardKeepsTheBytesAndAppliesTheChanges) {
 // sequence takes the copy with a tail instead). The receiver must read the same message
 // either way, with the relay's sequence.
 TEST(Channel, ForwardInPlaceRestampsTheSequence) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("sphdem_channel_inplace_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::string endpoint = "ipc://" + (dir / "c.sock").string();
-  Channel hub(Channel::Kind::Router, endpoint);
-  Channel solid(Channel::Kind::Dealer, endpoint, "solid");
-  Channel fluid(Channel::Kind::Dealer, endpoint, "fluid");
-  v1::Envelope hello;
-  hello.mutable_heartbeat()->set_time(0);
-  fluid.send(hello);
-  ASSERT_TRUE(receiveWithin(hub));
+  Relay relay("sphdem_channel_inplace");
+  Channel &hub = relay.hub, &solid = relay.solid, &fluid = relay.fluid;
 
   InterfaceState s;
   s.ids = {4, 8, 15, 16, 23, 42};
@@ -190,5 +195,4 @@ TEST(Channel, ForwardInPlaceRestampsTheSequence) {
   EXPECT_TRUE(hub.forward(*in, none, "fluid"));
   EXPECT_FALSE(in->forwardedInPlace);
   expectDelivered(133);
-  std::filesystem::remove_all(dir);
 }
