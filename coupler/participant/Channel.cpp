@@ -1,5 +1,7 @@
 #include "Channel.hpp"
 
+#include <google/protobuf/io/coded_stream.h>
+
 #include <malloc.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
@@ -269,26 +271,36 @@ bool Channel::forward(Received& r, v1::Envelope& changes, const std::string& to)
     throw std::logic_error("Channel::forward: the message has no frame (not from receive(), or "
                            "forwarded already)");
   const std::uint64_t sequence = sentSequence_[to] + 1;
-  if (r.bulk && r.bulk->protocolVersion == kProtocolVersion && r.bulk->sequenceBytes > 0 &&
-      changes.body_case() == v1::Envelope::BODY_NOT_SET && r.frame.use_count() == 1) {
-    // In place (perf, 100 k-particle exchange on one CPU: the copy was the coupler's largest
-    // cost, and its fresh 4 MB frame the page faults): check, restamp, send the frame itself.
-    const BulkMessage& b = *r.bulk;
-    auto* bytes = static_cast<std::uint8_t*>(r.frame->data());
-    const bool state = b.body == v1::Envelope::kState;
-    bool valuesOk = true;
-    for (std::size_t k = 0; k < (state ? 5u : 2u); ++k)
-      valuesOk &= allValuesOk(b.arrays[k], state && k == 4);
-    if (!valuesOk) return false;
-    if (b.sequenceAt + b.sequenceBytes <= r.frame->size() &&
-        writePaddedVarint(bytes + b.sequenceAt, b.sequenceBytes, sequence)) {
-      r.forwardedInPlace = true;
-      sendFrame(*r.frame, bodyName(r.envelope), to, false);
-      r.bulk.reset();
-      r.frame.reset();
-      return true;
-    }
-  }
+  const bool inPlace = r.bulk && r.bulk->protocolVersion == kProtocolVersion &&
+                       changes.body_case() == v1::Envelope::BODY_NOT_SET &&
+                       r.bulk->sequenceBytes > 0 &&
+                       google::protobuf::io::CodedOutputStream::VarintSize64(sequence) <=
+                           r.bulk->sequenceBytes &&
+                       r.frame.use_count() == 1;
+  return inPlace ? forwardInPlace(r, sequence, to) : forwardWithTail(r, changes, sequence, to);
+}
+
+bool Channel::forwardInPlace(Received& r, std::uint64_t sequence, const std::string& to) {
+  // perf, 100 k-particle exchange on one CPU: the copy to append a tail was the coupler's
+  // largest cost, and the fresh 4 MB frame it copied into, its page faults.
+  const BulkMessage& b = *r.bulk;
+  const bool state = b.body == v1::Envelope::kState;
+  bool valuesOk = true;
+  for (std::size_t k = 0; k < (state ? 5u : 2u); ++k)
+    valuesOk &= allValuesOk(b.arrays[k], state && k == 4);
+  if (!valuesOk) return false;
+  auto* bytes = static_cast<std::uint8_t*>(r.frame->data());
+  if (!writePaddedVarint(bytes + b.sequenceAt, b.sequenceBytes, sequence))
+    throw std::logic_error("Channel::forward: the sequence did not fit where it was measured to");
+  r.forwardedInPlace = true;
+  sendFrame(*r.frame, bodyName(r.envelope), to, false);
+  r.bulk.reset();
+  r.frame.reset();
+  return true;
+}
+
+bool Channel::forwardWithTail(const Received& r, v1::Envelope& changes, std::uint64_t sequence,
+                              const std::string& to) {
   changes.set_protocol_version(kProtocolVersion);
   changes.set_sequence(sequence);
   const std::size_t head = r.frame->size(), tail = changes.ByteSizeLong();

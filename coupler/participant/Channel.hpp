@@ -108,6 +108,11 @@ class Channel {
   /// Sends a frame that holds a message with body `body` (named in an error) and counts it.
   bool sendFrame(zmq::message_t& frame, const std::string& body, const std::string& to,
                  bool dontWait);
+  /// forward()'s two ways: the frame itself with its sequence overwritten (the caller checked
+  /// that it fits), or a copy of it with `changes` appended.
+  bool forwardInPlace(Received& r, std::uint64_t sequence, const std::string& to);
+  bool forwardWithTail(const Received& r, v1::Envelope& changes, std::uint64_t sequence,
+                       const std::string& to);
   bool sendEncoded(const BulkEncoder& encoder, const std::string& body, const std::string& to);
 
   IdsMemos sentIds_, receivedIds_;  // the last ids of each body (InterfaceWire.hpp: IdsMemo)
