@@ -83,8 +83,7 @@ bool sameArray(const DoubleArray& a, const Repeated& r) {
 /// holds another message's ids (kept from the last input) or holds these ids (a second call).
 template <class View>
 std::string encoded(const BulkMessage& b, const BulkScalars& s, const View& v) {
-  static IdsMemos memos;  // as a Channel keeps them, across messages
-  IdsMemo& memo = b.body == v1::Envelope::kState ? memos.state : memos.forces;
+  static IdsMemo memo;  // as a Channel keeps it, across messages
   // The encoder checks the values as it copies them: its answer must be validateValues()'.
   bool valuesValid = true;
   try {
@@ -173,7 +172,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size <= kMaxMessageBytes) {
     // With the ids memo a Channel keeps (here holding the last accepted input's ids, then,
     // read again, these bytes' own), the answer must be the same.
-    static IdsMemos memo;
+    static IdsMemo memo;
     for (int pass = 0; pass < 2; ++pass) {
       BulkMessage withMemo;
       const bool ok = readBulk(data, size, withMemo, &memo);

@@ -296,11 +296,11 @@ Codec measureCodec(const InterfaceState& state, const InterfaceForces& forces) {
   scalars.time = 0.5;
   // As a Channel does each window: the ids those of the last window (IdsMemo), so they are
   // compared rather than encoded or decoded; the copy out goes into last window's struct.
-  IdsMemos sent, received;
+  IdsMemo sent, received;
   // Encode as Channel::sendState does: the arrays where they are, straight into the bytes.
   c.encodeState = bestTime(
       [&] {
-        BulkEncoder e(kProtocolVersion, 1000000, scalars, view(state), &sent.state);
+        BulkEncoder e(kProtocolVersion, 1000000, scalars, view(state), &sent);
         buf.resize(e.size());
         e.write(buf.data());
       },
@@ -318,7 +318,7 @@ Codec measureCodec(const InterfaceState& state, const InterfaceForces& forces) {
   c.validateState = bestTime([&] { validate(state, "bench"); }, n);
   c.encodeForces = bestTime(
       [&] {
-        BulkEncoder e(kProtocolVersion, 1000000, scalars, view(forces), &sent.forces);
+        BulkEncoder e(kProtocolVersion, 1000000, scalars, view(forces), &sent);
         buf.resize(e.size());
         e.write(buf.data());
       },

@@ -311,7 +311,7 @@ void Coupler::runWindow(std::uint64_t n) {
   validateShape(stateArrays, solid);
   if (!in.bulk) validateValues(stateArrays, solid);  // parsed by protobuf: not in the frame
   if (record_) state_ = in.toState();
-  stateIds_.assign(stateArrays.ids.begin(), stateArrays.ids.end());
+  stateIds_ = in.sharedIds();
   // 2. coupler -> fluid; the values in the frame are checked as they are relayed.
   if (!relayTo("fluid", in, last)) failValues(stateArrays, solid);
   double relay = std::chrono::duration<double>(Clock::now() - relayStart).count();
@@ -326,7 +326,7 @@ void Coupler::runWindow(std::uint64_t n) {
                         std::to_string(forces.window()) + ", expected " + std::to_string(n));
   const InterfaceForcesView forceArrays = out.forcesView();
   const std::string fluid = "fluid (" + fluidName_ + ")";
-  validateShape(forceArrays, stateIds_, fluid);
+  validateShape(forceArrays, *stateIds_, fluid);
   if (!out.bulk) validateValues(forceArrays, fluid);  // parsed by protobuf: not in the frame
   // Newton's third law: total force on the solid + total force of the solid on the fluid = 0.
   for (std::size_t k = 0; k < forceArrays.fx.size(); ++k) {
@@ -334,7 +334,7 @@ void Coupler::runWindow(std::uint64_t n) {
     w.forceY += forceArrays.fy[k];
   }
   w.residual = std::hypot(w.forceX + forces.reaction_x(), w.forceY + forces.reaction_y());
-  w.interfaceParticles = stateIds_.size();
+  w.interfaceParticles = stateIds_->size();
   largestResidual_ = std::max(largestResidual_, w.residual);
   if (record_) forces_ = out.toForces();
   // 4. coupler -> solid; the values checked as they are relayed.

@@ -88,7 +88,8 @@ class Coupler {
   std::string fluidName_ = "fluid", solidName_ = "solid";
   InterfaceState state_;  // copies of the window's messages, for the exchange record only
   InterfaceForces forces_;
-  std::vector<std::int64_t> stateIds_;  // the window's state ids, which the forces must match
+  /// The window's state ids, which the forces must match (shared with the received message).
+  std::shared_ptr<const std::vector<std::int64_t>> stateIds_;
   double largestResidual_ = 0;
   bool fluidCheckpoints_ = false, solidCheckpoints_ = false;
   std::uint64_t checkpointEvery_ = 0;  // as agreed at the handshake

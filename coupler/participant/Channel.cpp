@@ -178,6 +178,12 @@ bool Received::copyTo(InterfaceForces& f) const {
   return copyArraysChecked(forcesView(), f);
 }
 
+std::shared_ptr<const std::vector<std::int64_t>> Received::sharedIds() const {
+  if (bulk && bulk->idsStorage) return bulk->idsStorage;
+  const auto ids = envelope.has_state() ? stateView().ids : forcesView().ids;
+  return std::make_shared<const std::vector<std::int64_t>>(ids.begin(), ids.end());
+}
+
 InterfaceState Received::toState() const {
   InterfaceState s;
   (void)copyTo(s);
@@ -352,14 +358,14 @@ bool Channel::sendEncoded(const BulkEncoder& encoder, const std::string& body,
 }
 
 bool Channel::sendState(const BulkScalars& s, const InterfaceStateView& v, const std::string& to) {
-  return sendEncoded(BulkEncoder(kProtocolVersion, sentSequence_[to] + 1, s, v, &sentIds_.state),
+  return sendEncoded(BulkEncoder(kProtocolVersion, sentSequence_[to] + 1, s, v, &sentIds_),
                      "InterfaceState", to);
 }
 
 bool Channel::sendForces(const BulkScalars& s, const InterfaceForcesView& v,
                          const std::string& to) {
   return sendEncoded(
-      BulkEncoder(kProtocolVersion, sentSequence_[to] + 1, s, v, &sentIds_.forces),
+      BulkEncoder(kProtocolVersion, sentSequence_[to] + 1, s, v, &sentIds_),
       "InterfaceForces", to);
 }
 

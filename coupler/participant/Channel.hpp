@@ -48,6 +48,9 @@ struct Received {
   /// are checked on the way (copyArraysChecked): false if one is not finite or a radius not > 0.
   bool copyTo(InterfaceState& s) const;
   bool copyTo(InterfaceForces& f) const;
+  /// The body's ids as a shared list: the one it was read into (shared with the channel's memo,
+  /// and with any other message of the same ids), or a copy for a message parsed by protobuf.
+  std::shared_ptr<const std::vector<std::int64_t>> sharedIds() const;
 };
 
 class Channel {
@@ -94,6 +97,8 @@ class Channel {
   std::optional<Received> receive(std::chrono::milliseconds timeout);
 
   const std::string& endpoint() const { return endpoint_; }
+  /// The ids of the last sendState()/sendForces(), shared (null before the first).
+  std::shared_ptr<const std::vector<std::int64_t>> lastSentIds() const { return sentIds_.ids; }
   /// Bytes sent and received so far (payload).
   std::size_t bytesSent() const { return bytesSent_; }
   /// Seconds since the last send (for heartbeats).
@@ -115,7 +120,7 @@ class Channel {
                        const std::string& to);
   bool sendEncoded(const BulkEncoder& encoder, const std::string& body, const std::string& to);
 
-  IdsMemos sentIds_, receivedIds_;  // the last ids of each body (InterfaceWire.hpp: IdsMemo)
+  IdsMemo sentIds_, receivedIds_;  // the last ids sent and received (InterfaceWire.hpp)
   std::size_t bytesSent_ = 0;
   int receiveTimeoutMs_ = -1;  // ZMQ_RCVTIMEO as last set (-1: ZeroMQ's default, wait forever)
   std::map<std::string, std::uint64_t> lastSequence_;  // per sender

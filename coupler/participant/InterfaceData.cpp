@@ -242,7 +242,9 @@ void validateShape(const InterfaceForcesView& f, std::span<const std::int64_t> e
     throw CouplingError(std::string(msg) + " from the " + from + ": " +
                         std::to_string(f.ids.size()) + " ids, but the InterfaceState of window " +
                         std::to_string(f.window) + " had " + std::to_string(expectedIds.size()));
-  if (!std::equal(f.ids.begin(), f.ids.end(), expectedIds.begin()))  // a memcmp
+  // The same list (a channel's memo shares one between the state and the forces): equal.
+  if (f.ids.data() != expectedIds.data() &&
+      !std::equal(f.ids.begin(), f.ids.end(), expectedIds.begin()))  // a memcmp
     for (std::size_t k = 0; k < f.ids.size(); ++k)
       if (f.ids[k] != expectedIds[k])
         throw CouplingError(std::string(msg) + " from the " + from + ": 'ids' index " +

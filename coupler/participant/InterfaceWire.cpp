@@ -203,7 +203,7 @@ InterfaceForcesView BulkMessage::forcesView() const {
           scalars.reactionX, scalars.reactionY};
 }
 
-bool readBulk(const void* data, std::size_t size, BulkMessage& out, IdsMemos* memo) {
+bool readBulk(const void* data, std::size_t size, BulkMessage& out, IdsMemo* memo) {
   if (size > static_cast<std::size_t>(INT_MAX)) return false;
   const auto* base = static_cast<const std::uint8_t*>(data);
   CodedInputStream in(base, static_cast<int>(size));
@@ -233,8 +233,7 @@ bool readBulk(const void* data, std::size_t size, BulkMessage& out, IdsMemos* me
       std::uint32_t length = 0;
       if (!readLength(in, length)) return false;
       const auto limit = in.PushLimit(static_cast<int>(length));
-      IdsMemo* idsMemo = !memo ? nullptr : body == Env::kState ? &memo->state : &memo->forces;
-      if (!readBody(in, base, body, out, seen, idsMemo)) return false;
+      if (!readBody(in, base, body, out, seen, memo)) return false;
       in.PopLimit(limit);
     } else {
       return false;  // another body or an unknown field: the generated parser's job

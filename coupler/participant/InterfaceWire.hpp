@@ -31,19 +31,16 @@ struct BulkScalars {
 };
 
 /// One list of ids both as protobuf's packed varints and decoded: the last ids a Channel sent
-/// or received in one kind of message. A solid's interface keeps its particles window after
-/// window, so the next message's ids are usually the same: comparing the bytes (or the ids)
-/// with these replaces decoding (or measuring and encoding) them (perf, 10 k-particle exchange:
-/// the four decodes per window were 7.5 % of the samples, the sender's size pass 2.5 %).
-/// Which message the memo came from does not matter for what is read: a hit is equal bytes,
-/// which decode to equal ids.
+/// or received. A window's forces carry its state's ids, and a solid's interface keeps its
+/// particles window after window, so the next message's ids are usually the same: comparing
+/// the bytes (or the ids) with these replaces decoding (or measuring and encoding) them (perf,
+/// 10 k-particle exchange: the four decodes per window were 7.5 % of the samples, the sender's
+/// size pass 2.5 %), and two messages read with the same memo share one decoded list. Which
+/// message the memo came from does not matter for what is read: a hit is equal bytes, which
+/// decode to equal ids.
 struct IdsMemo {
   std::vector<std::uint8_t> bytes;                       // the packed field's payload
   std::shared_ptr<const std::vector<std::int64_t>> ids;  // those bytes decoded; null: empty memo
-};
-/// The last ids of each body (a Channel keeps one for what it sends, one for what it receives).
-struct IdsMemos {
-  IdsMemo state, forces;
 };
 
 /// An Envelope holding an InterfaceState or InterfaceForces, as read by readBulk().
@@ -71,9 +68,8 @@ struct BulkMessage {
 /// both bodies, or bytes that are not valid protobuf. On true, `out` says what protobuf's
 /// parse of the same bytes says (the fuzz target fuzz_envelope checks this), its arrays
 /// pointing into `data`, which must outlive it. With a `memo`, ids whose bytes are the memo's
-/// (for that body) are taken from it instead of decoded, and other ids, once decoded, become it.
-bool readBulk(const void* data, std::size_t size, BulkMessage& out,
-              IdsMemos* memo = nullptr);
+/// are taken from it instead of decoded, and other ids, once decoded, become it.
+bool readBulk(const void* data, std::size_t size, BulkMessage& out, IdsMemo* memo = nullptr);
 
 /// The width of the `sequence` varint BulkEncoder writes: 5 bytes hold any sequence below
 /// 2^35, so a relay can overwrite it with its own sequence in place instead of copying the

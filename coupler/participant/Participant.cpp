@@ -182,7 +182,7 @@ void Participant::writeState(const InterfaceState& state) {
   s.waitSeconds = sinceLast_.waitSeconds;
   // Encoded from the state's arrays where they are (InterfaceWire.hpp): no copy of the state.
   if (!channel_->sendState(s, v)) failValues(v, local);
-  stateIds_ = state.ids;
+  stateIds_ = channel_->lastSentIds();
   phase_ = Phase::AwaitForces;
 }
 
@@ -204,7 +204,7 @@ void Participant::readForces(InterfaceForces& into) {
     throw CouplingError("InterfaceForces from the coupler: window " + std::to_string(m.window()) +
                         ", expected " + std::to_string(window_));
   const InterfaceForcesView v = r.forcesView();
-  validateShape(v, stateIds_, "coupler");
+  validateShape(v, *stateIds_, "coupler");
   if (!r.copyTo(into)) failValues(v, "coupler");  // the values checked as they are copied out
   phase_ = Phase::Stepping;
 }
@@ -229,7 +229,7 @@ void Participant::readState(InterfaceState& into) {
   const InterfaceStateView v = r.stateView();
   validateShape(v, "coupler");
   if (!r.copyTo(into)) failValues(v, "coupler");  // the values checked as they are copied out
-  stateIds_ = into.ids;
+  stateIds_ = r.sharedIds();
   phase_ = Phase::Stepping;
 }
 
@@ -246,7 +246,7 @@ void Participant::writeForces(const InterfaceForces& forces) {
   v.window = s.window;
   v.time = s.time;
   const std::string local = std::string("local fluid (") + options_.name + ")";
-  validateShape(v, stateIds_, local);  // what is sent; the values are checked as they are encoded
+  validateShape(v, *stateIds_, local);  // what is sent; the values are checked as they are encoded
   countCompute();
   s.computeSeconds = sinceLast_.computeSeconds;
   s.waitSeconds = sinceLast_.waitSeconds;

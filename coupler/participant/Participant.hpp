@@ -23,6 +23,7 @@
 #include <chrono>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "InterfaceData.hpp"
 #include "Protocol.hpp"
@@ -137,7 +138,9 @@ class Participant {
   std::uint64_t checkpointEvery_ = 0, restartWindow_ = 0;
   std::uint64_t checkpointSentFor_ = ~std::uint64_t{0};
   std::string checkpointDir_;
-  std::vector<std::int64_t> stateIds_;
+  /// The window's state ids (the solid's as sent, the fluid's as received), shared with the
+  /// channel's memo rather than copied; the forces must carry them.
+  std::shared_ptr<const std::vector<std::int64_t>> stateIds_;
   Timing sinceLast_;
   Timing total_;
   double lastMark_ = 0;  // CPU time of the calling thread at the last receive or send

@@ -249,14 +249,26 @@ TEST(InterfaceWire, IdsMemoGivesTheSameBytesAndIds) {
   ASSERT_TRUE(sent.ids);
   EXPECT_EQ(*sent.ids, s.ids);
   EXPECT_EQ(encode(&sent), plain);  // the same ids: its bytes
-  IdsMemos received;
+  IdsMemo received;
   BulkMessage first, again;
   ASSERT_TRUE(readBulk(plain.data(), plain.size(), first, &received));
   ASSERT_TRUE(readBulk(plain.data(), plain.size(), again, &received));
-  EXPECT_EQ(again.idsStorage, received.state.ids);  // the second read took the memo's ids
+  EXPECT_EQ(again.idsStorage, received.ids);  // the second read took the memo's ids
   EXPECT_TRUE(std::equal(again.ids.begin(), again.ids.end(), s.ids.begin(), s.ids.end()));
   expectSameAsProtobuf(plain, again);
-  EXPECT_FALSE(received.forces.ids);  // a state leaves the forces' memo alone
+  // Forces with the same ids share the state's list (so the coupler's check that they are the
+  // state's ids is a pointer comparison).
+  InterfaceForces f;
+  f.ids = s.ids;
+  f.fx.assign(s.ids.size(), 1.0);
+  f.fy.assign(s.ids.size(), -1.0);
+  BulkEncoder fenc(kProtocolVersion, 12, sc, view(f));
+  std::string forcesBytes(fenc.size(), '\0');
+  ASSERT_TRUE(fenc.write(forcesBytes.data()));
+  BulkMessage forces;
+  ASSERT_TRUE(readBulk(forcesBytes.data(), forcesBytes.size(), forces, &received));
+  EXPECT_EQ(forces.idsStorage, again.idsStorage);
+  expectSameAsProtobuf(forcesBytes, forces);
   // Other ids (one changed, one fewer), with the memo holding the old ones: read and written
   // as they are, and remembered in their place.
   s.ids[150] += 1;
@@ -272,7 +284,7 @@ TEST(InterfaceWire, IdsMemoGivesTheSameBytesAndIds) {
   BulkMessage third;
   ASSERT_TRUE(readBulk(changed.data(), changed.size(), third, &received));
   expectSameAsProtobuf(changed, third);
-  EXPECT_EQ(third.idsStorage, received.state.ids);
+  EXPECT_EQ(third.idsStorage, received.ids);
   EXPECT_TRUE(std::equal(third.ids.begin(), third.ids.end(), s.ids.begin(), s.ids.end()));
   // The message read before still holds its own ids.
   EXPECT_EQ(again.ids.size(), 300u);
