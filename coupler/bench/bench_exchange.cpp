@@ -312,7 +312,7 @@ Codec measureCodec(const InterfaceState& state, const InterfaceForces& forces) {
       [&] {
         BulkMessage b;
         if (!readBulk(stateWire.data(), stateWire.size(), b, &received)) std::abort();
-        copyArrays(b.stateView(), stateOut);
+        if (!copyArraysChecked(b.stateView(), stateOut)) std::abort();
       },
       n);
   c.validateState = bestTime([&] { validate(state, "bench"); }, n);
@@ -329,7 +329,7 @@ Codec measureCodec(const InterfaceState& state, const InterfaceForces& forces) {
       [&] {
         BulkMessage b;
         if (!readBulk(forcesWire.data(), forcesWire.size(), b, &received)) std::abort();
-        copyArrays(b.forcesView(), forcesOut);
+        if (!copyArraysChecked(b.forcesView(), forcesOut)) std::abort();
       },
       n);
   c.validateForces = bestTime([&] { validate(forces, state.ids, "bench"); }, n);
@@ -473,7 +473,9 @@ int main(int argc, char** argv) {
   }
   if (codec) {
     std::printf("\none thread, per call [us]: encode = struct -> bytes (BulkEncoder), decode = bytes"
-                " -> struct (readBulk, copyArrays), ids as the last window's (IdsMemo)\n%10s %12s %12s %12s %12s %12s %12s\n",
+                " -> struct (readBulk, copyArraysChecked), both checking the values as they copy"
+                " them, ids as the last window's (IdsMemo); valid = validate() alone\n"
+                "%10s %12s %12s %12s %12s %12s %12s\n",
                 "particles", "enc_state", "dec_state", "valid_state", "enc_forces",
                 "dec_forces", "valid_forces");
     for (const auto& r : results)
