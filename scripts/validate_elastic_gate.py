@@ -18,6 +18,7 @@ import os
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import h5py
 import matplotlib
@@ -146,6 +147,12 @@ def main():
             sys.exit(f"validate_elastic_gate: the coupled run failed (exit {rc})")
     elif os.path.exists(os.path.join(a.out, "wall_s.txt")):
         wall = float(open(os.path.join(a.out, "wall_s.txt")).read())
+    else:  # a run this script did not start: its windows' wall time, from the coupler's log
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        from gate_timing import log_wall
+        windows_wall, _ = log_wall(Path(a.out) / "coupler.log")
+        if windows_wall is not None:
+            wall = windows_wall
     if not a.no_run:
         open(os.path.join(a.out, "wall_s.txt"), "w").write(f"{wall}\n")
 
