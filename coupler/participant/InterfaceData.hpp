@@ -87,11 +87,6 @@ class DoubleArray {
     std::memcpy(&v, bytes_ + 8 * k, 8);
     return v;
   }
-  /// out = these values (one memcpy).
-  void copyTo(std::vector<double>& out) const {
-    out.resize(size_);
-    if (size_ > 0) std::memcpy(out.data(), bytes_, 8 * size_);
-  }
 
  private:
   const unsigned char* bytes_ = nullptr;
@@ -120,31 +115,17 @@ inline InterfaceForcesView view(const InterfaceForces& f) {
   return {f.window, f.time, f.ids, f.fx, f.fy, f.reactionX, f.reactionY};
 }
 
-/// The arrays of `v` into `s` (one copy each); the other fields are left as they are.
-inline void copyArrays(const InterfaceStateView& v, InterfaceState& s) {
-  s.ids.assign(v.ids.begin(), v.ids.end());
-  v.x.copyTo(s.x);
-  v.y.copyTo(s.y);
-  v.vx.copyTo(s.vx);
-  v.vy.copyTo(s.vy);
-  v.radius.copyTo(s.radius);
-}
-inline void copyArrays(const InterfaceForcesView& v, InterfaceForces& f) {
-  f.ids.assign(v.ids.begin(), v.ids.end());
-  v.fx.copyTo(f.fx);
-  v.fy.copyTo(f.fy);
-}
-
 /// Copies `n` doubles from `src` to `dst` (any alignment) and says whether all were finite
-/// (with `positive`, also > 0), in one pass: each 4 KiB chunk is checked in L1 right after it is
-/// copied. (perf, 10 k-particle exchange: checking the arrays separately, in the sender, the
+/// (with `positive`, also > 0), in one pass: each value tested as it is copied (radii: each
+/// 4 KiB chunk right after its copy, in L1). (perf, 10 k-particle exchange: checking the arrays separately, in the sender, the
 /// coupler and the receiver, was 10 % of the samples, as much as the copies themselves.)
 bool copyChecked(void* dst, const void* src, std::size_t n, bool positive = false);
 /// The same test without a copy: every value finite (with `positive`, also > 0).
 bool allValuesOk(const DoubleArray& a, bool positive = false);
 
-/// The arrays of `v` into `s` as copyArrays() does, the values checked on the way
-/// (copyChecked; radius > 0): false if one is not finite (or a radius not > 0).
+/// The arrays of `v` into `s` (one copy each, into arrays of the same length where they are;
+/// the other fields are left as they are), the values checked on the way (copyChecked;
+/// radius > 0): false if one is not finite (or a radius not > 0).
 bool copyArraysChecked(const InterfaceStateView& v, InterfaceState& s);
 bool copyArraysChecked(const InterfaceForcesView& v, InterfaceForces& f);
 

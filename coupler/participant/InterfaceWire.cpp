@@ -62,7 +62,7 @@ bool readPackedIds(const std::uint8_t* p, const std::uint8_t* end, std::vector<s
   std::size_t count = 0;
   for (const std::uint8_t* q = p; q < end; ++q) count += *q < 0x80;
   if (p < end && end[-1] >= 0x80) return false;  // the last varint is cut off
-  ids.resize(count);  // (a fresh vector: its zero fill is 2 % of the decode)
+  ids.resize(count);
   // Reads past p[0] are in range: a byte >= 0x80 is never the last one (checked above).
   for (std::size_t k = 0; k < count; ++k) {
     std::uint64_t v = p[0];
