@@ -3,7 +3,7 @@
 
 Runs configs/dam_break.toml (dp = 0.005 m, h = 1.25 dp) and, with --all, the paper's variants
 (dp = 0.006 / 0.004 m; h = 1.0 / 1.5 dp). For each: the surge front in the dimensionless form
-of ../shared/reference/dam_break/ (T = t sqrt(2g/L), Z = x/L, L = 0.146 m, x from the left
+of validation/reference/dam_break/ (T = t sqrt(2g/L), Z = x/L, L = 0.146 m, x from the left
 wall), Z at T = 1, 2, 3 against Koshizuka & Oka as read off its curve (1.40, 2.30, 3.47) with
 the % error; plots of the front beside Koshizuka & Oka and Martin & Moyce, and snapshots at
 t = 0.2 ... 1.0 s coloured by speed (Fig. 13), one row per variant (Figs. 14-15).
@@ -26,7 +26,7 @@ import numpy as np
 
 from plot_fluid_common import ROOT, Frames, run_case
 
-REF_DIR = os.path.join(os.path.dirname(ROOT), "shared", "reference", "dam_break")
+REF_DIR = os.path.join(ROOT, "validation", "reference", "dam_break")
 VARIANTS = [("dam_break", "dp 0.005, h 1.25dp (default)"),
             ("dam_break_dp006", "dp 0.006, h 1.25dp"),
             ("dam_break_dp004", "dp 0.004, h 1.25dp"),

@@ -27,8 +27,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-REF = os.path.join(ROOT, "..", "shared", "reference", "elastic_gate")
-T_COMPARE = 0.36  # s: the experiment's last sample (reference/README.md)
+REF = os.path.join(ROOT, "validation", "reference", "elastic_gate")
+T_COMPARE = 0.36  # s: the experiment's last sample (validation/reference/README.md)
 
 
 def load_ref(name):
@@ -160,7 +160,7 @@ def main():
     t, dx, dy, ntip = free_end_series(solid_h5)
     ex_t, ex_x = load_ref("chrono_Ex10X.txt")
     ey_t, ey_y = load_ref("chrono_Ex10Y.txt")
-    ex_x = ex_x - ex_x[0]  # the first sample's offset (reference/README.md)
+    ex_x = ex_x - ex_x[0]  # the first sample's offset (validation/reference/README.md)
     ey_y = ey_y - ey_y[0]
     an_xt, an_x = load_ref("chrono_Antoci_x.txt")
     an_yt, an_y = load_ref("chrono_Antoci_y.txt")
