@@ -149,12 +149,16 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "runs", "validation", "breaking_gate"))
     ap.add_argument("--no-run", action="store_true", help="only post-process an existing run")
     ap.add_argument("--threads", default="1")
+    ap.add_argument("--cpu", help="passed to run_coupled.sh (auto|none|K; default auto)")
+    ap.add_argument("--build", help="passed to run_coupled.sh (default build/)")
     a = ap.parse_args()
     wall = float("nan")
     if not a.no_run:
         t0 = time.time()
         rc = subprocess.call([os.path.join(ROOT, "scripts", "run_coupled.sh"), a.case,
-                              "--out", a.out, "--threads", a.threads])
+                              "--out", a.out, "--threads", a.threads]
+                             + (["--cpu", a.cpu] if a.cpu else [])
+                             + (["--build", a.build] if a.build else []))
         wall = time.time() - t0
         if rc != 0:
             sys.exit(f"validate_breaking_gate: the coupled run failed (exit {rc})")

@@ -24,9 +24,12 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 E, NU, SIGMA_ULT = 70e9, 0.33, 310e6
 R, L, H_NOMINAL, B = 0.0005, 0.201, 0.006196, 1.0
 ROWS = 7
-# The paper's Table 2 (DEM column; its "analytical" column is misprinted by a factor 10) and
-# Table 3.
-PAPER_DEFLECTION = {50: 9.7533e-5, 500: 9.7533e-4, 5000: 9.7533e-3}
+# The paper's Table 2 prints its two columns swapped: the column labelled "DEM" (9.7533e-5 m
+# at 50 N) is Euler-Bernoulli with h = 6.196 mm, exactly proportional to the load as a formula
+# is; the other (x10 for its exponent misprint) varies in the 4th-5th digit as a DEM solve
+# does, and the error column is their difference. So the paper's DEM is below, 2.78 % softer
+# than beam theory. Table 3 after it.
+PAPER_DEFLECTION = {50: 1.002417e-4, 500: 1.00247e-3, 5000: 1.002286e-2}
 PAPER_ERROR_PCT = 2.78
 PAPER_FAILURE_N, PAPER_FAILURE_ANALYTICAL_N, PAPER_FAILURE_ERROR_PCT = 10322.1, 9868.66, 4.595
 LOADS = [50, 500, 5000]
@@ -55,60 +58,8 @@ def run(solid_dem, case, out, log):
     return res
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--solid-dem", default=os.path.join(ROOT, "build/solid_dem/solid_dem"))
-    ap.add_argument("--out", default=os.path.join(ROOT, "runs/validation/cantilever"))
-    ap.add_argument("--jobs", type=int, default=2, help="runs at once (each on one thread)")
-    ap.add_argument("--skip-plot", action="store_true")
-    args = ap.parse_args()
-    if not os.access(args.solid_dem, os.X_OK):
-        sys.exit(f"validate_cantilever: {args.solid_dem} not found; build first (scripts/build.sh)"
-                 " or pass --solid-dem")
-    os.makedirs(args.out, exist_ok=True)
-    t_start = time.time()
-
-    base = open(os.path.join(ROOT, "configs/cantilever.toml")).read()
-    jobs = []
-    for p in LOADS:
-        d = os.path.join(args.out, f"load_{p}N")
-        os.makedirs(d, exist_ok=True)
-        text, n = re.subn(r"(?m)^force = \[0\.0, [0-9.e+]+\]", f"force = [0.0, {float(p)}]", base)
-        if n != 1:
-            sys.exit("validate_cantilever: configs/cantilever.toml has no 'force = [0.0, P]' line")
-        text = text.replace('name = "cantilever"', f'name = "cantilever_{p}N"')
-        case = os.path.join(d, "input.toml")
-        with open(case, "w") as f:
-            f.write(text)
-        jobs.append((f"{p}", case, d))
-    d = os.path.join(args.out, "failure")
-    os.makedirs(d, exist_ok=True)
-    jobs.append(("failure", os.path.join(ROOT, "configs/cantilever_failure.toml"), d))
-    # Longest first, so two workers finish together.
-    jobs.sort(key=lambda j: j[0] != "failure")
-    with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-        futures = {k: pool.submit(run, args.solid_dem, c, o, os.path.join(o, "log.txt"))
-                   for k, c, o in jobs}
-        results = {k: f.result() for k, f in futures.items()}
-
-    h_lat = ROWS * math.sqrt(3.0) * R  # the section the packing represents (cells 2r x sqrt3 r)
-    rows = []
-    for p in LOADS:
-        res = results[str(p)]
-        tip = next(b for b in res["boundaries"] if b["name"] == "tip")
-        delta = tip["displacement"][1]
-        eb_nom = euler_bernoulli(p, L, H_NOMINAL)
-        eb = euler_bernoulli(p, L, h_lat)
-        ti = timoshenko(p, L, h_lat)
-        rows.append(dict(load_N=p, tip_deflection_m=delta, euler_bernoulli_nominal_m=eb_nom,
-                         error_nominal_pct=100 * (delta / eb_nom - 1),
-                         euler_bernoulli_m=eb, error_pct=100 * (delta / eb - 1),
-                         timoshenko_m=ti, error_timoshenko_pct=100 * (delta / ti - 1),
-                         equilibrium=res["equilibrium"],
-                         unbalanced_force_ratio=res["unbalanced_force_ratio"],
-                         steps=res["steps"], wall_s=res["wall_s"]))
-
-    fail = results["failure"]
+def failure_block(fail, rows, h_lat, args):
+    """Table 3 from the run to failure; the summary's failure_* fields."""
     ev = fail["first_break"]
     names = [b["name"] for b in fail["boundaries"]]
     if ev is None:
@@ -119,7 +70,7 @@ def main():
     z = B * H_NOMINAL ** 2 / 6
     p_analytical = SIGMA_ULT * z / L  # Eqs. 32-33
     tip_fail = next(b for b in fail["boundaries"] if b["name"] == "tip")
-    static_k = LOADS[-1] / rows[-1]["tip_deflection_m"]
+    static_k = rows[-1]["load_N"] / rows[-1]["tip_deflection_m"]
     quasi_static_pct = 100 * (p_fail / (static_k * tip_fail["displacement"][1]) - 1)
     # What the packing predicts: a horizontal bond along sigma11 carries f = K_n 2r sigma/E =
     # 2 r sigma/(sqrt3 (1 - nu)); Eq. 24 breaks it at f_n^crit, i.e. at
@@ -134,33 +85,23 @@ def main():
     p_lattice = orientation_factor * SIGMA_ULT * i_lat / (y_row * arm)
     # sigma11 of the 5000 N beam against M y / I at the outer rows, at the clamp.
     sigma11_max = None
-    try:
-        import h5py
-        with h5py.File(os.path.join(args.out, "load_5000N/solid.h5"), "r") as f:
-            last = sorted(f["frames"].keys())[-1]
-            sigma11_max = float(abs(f["frames"][last]["sigma11"][()]).max())
-    except Exception as e:  # noqa: BLE001 - the table is still useful without it
-        print(f"(could not read sigma11: {e})")
+    if os.path.exists(os.path.join(args.out, "load_5000N/solid.h5")):
+        try:
+            import h5py
+            with h5py.File(os.path.join(args.out, "load_5000N/solid.h5"), "r") as f:
+                last = sorted(f["frames"].keys())[-1]
+                sigma11_max = float(abs(f["frames"][last]["sigma11"][()]).max())
+        except Exception as e:  # noqa: BLE001 - the table is still useful without it
+            print(f"(could not read sigma11: {e})")
     sigma11_beam = LOADS[-1] * L * y_row / i_lat
 
-    print()
-    print("Table 2 - tip deflection at equilibrium (paper: DEM 9.7533e-5/-4/-3 m, error 2.78 %)")
-    print(f"{'load N':>7} {'DEM m':>12} {'paper DEM m':>12} {'E-B(h=6.196mm)':>15} {'err %':>7}"
-          f" {'E-B(h=7√3r)':>12} {'err %':>7} {'Timosh.(7√3r)':>14} {'err %':>7} {'ratio':>8}"
-          f" {'wall s':>7}")
-    for r in rows:
-        print(f"{r['load_N']:>7} {r['tip_deflection_m']:>12.5e} "
-              f"{PAPER_DEFLECTION[r['load_N']]:>12.5e} {r['euler_bernoulli_nominal_m']:>15.5e} "
-              f"{r['error_nominal_pct']:>7.2f} {r['euler_bernoulli_m']:>12.5e} "
-              f"{r['error_pct']:>7.2f} {r['timoshenko_m']:>14.5e} "
-              f"{r['error_timoshenko_pct']:>7.2f} {r['unbalanced_force_ratio']:>8.1e} "
-              f"{r['wall_s']:>7.1f}")
     print()
     print("Table 3 - maximum applied load (first bond break, tip velocity 0.02 m/s)")
     print(f"{'':>12} {'analytical N':>13} {'DEM N':>10} {'error %':>8}")
     print(f"{'paper':>12} {PAPER_FAILURE_ANALYTICAL_N:>13.2f} {PAPER_FAILURE_N:>10.1f} "
           f"{PAPER_FAILURE_ERROR_PCT:>8.3f}")
     fail_err = 100 * (p_fail / p_analytical - 1)
+    ok_fail = abs(fail_err) <= TARGET_FAILURE_PCT
     print(f"{'ours':>12} {p_analytical:>13.2f} {p_fail:>10.1f} {fail_err:>8.3f}")
     print(f"  first break: bond {ev['bond']} in {ev['mode']} at x = {ev['position'][0]:.4f} m, "
           f"y = {ev['position'][1]:.4f} m, t = {ev['time']:.4f} s, tip deflection "
@@ -176,30 +117,9 @@ def main():
               f"row centres M y/I = {sigma11_beam / 1e6:.1f} MPa "
               f"({100 * (sigma11_max / sigma11_beam - 1):+.2f} %); at the nominal surface "
               f"M/Z = {LOADS[-1] * L / z / 1e6:.1f} MPa")
-
-    ok_defl = all(abs(r["error_pct"]) <= TARGET_DEFLECTION_PCT for r in rows)
-    ok_fail = abs(fail_err) <= TARGET_FAILURE_PCT
-    print()
-    print(f"deflection target |error| <= {TARGET_DEFLECTION_PCT} % vs Euler-Bernoulli for the "
-          f"packed section h = 7√3r = {h_lat*1e3:.4f} mm: {'met' if ok_defl else 'MISSED'}; "
-          f"vs the nominal h = 6.196 mm: {max(abs(r['error_nominal_pct']) for r in rows):.2f} %")
     print(f"failure target |error| <= {TARGET_FAILURE_PCT} %: {'met' if ok_fail else 'MISSED'}"
           f" ({fail_err:+.2f} %)")
-
-    summary = dict(
-        loads_N=LOADS,
-        tip_deflection_m=[r["tip_deflection_m"] for r in rows],
-        euler_bernoulli_m=[r["euler_bernoulli_m"] for r in rows],
-        error_pct=[r["error_pct"] for r in rows],
-        euler_bernoulli_definition="P L^3/(3 E I), I = b h^3/12, L = 0.201 m, h = 7 sqrt(3) r "
-                                   "(the section the hexagonal packing represents)",
-        euler_bernoulli_nominal_m=[r["euler_bernoulli_nominal_m"] for r in rows],
-        error_nominal_pct=[r["error_nominal_pct"] for r in rows],
-        timoshenko_m=[r["timoshenko_m"] for r in rows],
-        error_timoshenko_pct=[r["error_timoshenko_pct"] for r in rows],
-        unbalanced_force_ratio=[r["unbalanced_force_ratio"] for r in rows],
-        paper_tip_deflection_m=[PAPER_DEFLECTION[p] for p in LOADS],
-        paper_error_pct=PAPER_ERROR_PCT,
+    return dict(
         failure_load_N=p_fail,
         failure_load_analytical_N=p_analytical,
         failure_error_pct=fail_err,
@@ -213,8 +133,106 @@ def main():
         sigma11_beam_outer_row_5000N_Pa=sigma11_beam,
         paper_failure_load_N=PAPER_FAILURE_N,
         paper_failure_error_pct=PAPER_FAILURE_ERROR_PCT,
+        failure_target_met=ok_fail)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--solid-dem", default=os.path.join(ROOT, "build/solid_dem/solid_dem"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "runs/validation/cantilever"))
+    ap.add_argument("--jobs", type=int, default=2, help="runs at once (each on one thread)")
+    ap.add_argument("--skip-plot", action="store_true")
+    ap.add_argument("--loads", default=",".join(str(p) for p in LOADS),
+                    help="tip loads [N], comma-separated (default 50,500,5000)")
+    ap.add_argument("--no-failure", action="store_true", help="skip the run to failure")
+    ap.add_argument("--config-dir", default=os.path.join(ROOT, "configs"),
+                    help="where cantilever.toml and cantilever_failure.toml are")
+    args = ap.parse_args()
+    loads = [int(float(p)) for p in args.loads.split(",") if p]
+    if not os.access(args.solid_dem, os.X_OK):
+        sys.exit(f"validate_cantilever: {args.solid_dem} not found; build first (scripts/build.sh)"
+                 " or pass --solid-dem")
+    os.makedirs(args.out, exist_ok=True)
+    t_start = time.time()
+
+    base = open(os.path.join(args.config_dir, "cantilever.toml")).read()
+    jobs = []
+    for p in loads:
+        d = os.path.join(args.out, f"load_{p}N")
+        os.makedirs(d, exist_ok=True)
+        text, n = re.subn(r"(?m)^force = \[0\.0, [0-9.e+]+\]", f"force = [0.0, {float(p)}]", base)
+        if n != 1:
+            sys.exit("validate_cantilever: configs/cantilever.toml has no 'force = [0.0, P]' line")
+        text = text.replace('name = "cantilever"', f'name = "cantilever_{p}N"')
+        case = os.path.join(d, "input.toml")
+        with open(case, "w") as f:
+            f.write(text)
+        jobs.append((f"{p}", case, d))
+    if not args.no_failure:
+        d = os.path.join(args.out, "failure")
+        os.makedirs(d, exist_ok=True)
+        jobs.append(("failure", os.path.join(args.config_dir, "cantilever_failure.toml"), d))
+    # Longest first, so two workers finish together.
+    jobs.sort(key=lambda j: j[0] != "failure")
+    with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+        futures = {k: pool.submit(run, args.solid_dem, c, o, os.path.join(o, "log.txt"))
+                   for k, c, o in jobs}
+        results = {k: f.result() for k, f in futures.items()}
+
+    h_lat = ROWS * math.sqrt(3.0) * R  # the section the packing represents (cells 2r x sqrt3 r)
+    rows = []
+    for p in loads:
+        res = results[str(p)]
+        tip = next(b for b in res["boundaries"] if b["name"] == "tip")
+        delta = tip["displacement"][1]
+        eb_nom = euler_bernoulli(p, L, H_NOMINAL)
+        eb = euler_bernoulli(p, L, h_lat)
+        ti = timoshenko(p, L, h_lat)
+        rows.append(dict(load_N=p, tip_deflection_m=delta, euler_bernoulli_nominal_m=eb_nom,
+                         error_nominal_pct=100 * (delta / eb_nom - 1),
+                         euler_bernoulli_m=eb, error_pct=100 * (delta / eb - 1),
+                         timoshenko_m=ti, error_timoshenko_pct=100 * (delta / ti - 1),
+                         equilibrium=res["equilibrium"],
+                         unbalanced_force_ratio=res["unbalanced_force_ratio"],
+                         steps=res["steps"], wall_s=res["wall_s"]))
+
+    print()
+    print("Table 2 - tip deflection at equilibrium (paper's DEM: 1.0024e-4/-3/-2 m, 2.78 % above "
+          "E-B with h = 6.196 mm)")
+    print(f"{'load N':>7} {'DEM m':>12} {'paper DEM m':>12} {'E-B(h=6.196mm)':>15} {'err %':>7}"
+          f" {'E-B(h=7√3r)':>12} {'err %':>7} {'Timosh.(7√3r)':>14} {'err %':>7} {'ratio':>8}"
+          f" {'wall s':>7}")
+    for r in rows:
+        print(f"{r['load_N']:>7} {r['tip_deflection_m']:>12.5e} "
+              f"{PAPER_DEFLECTION.get(r['load_N'], float('nan')):>12.5e} "
+              f"{r['euler_bernoulli_nominal_m']:>15.5e} "
+              f"{r['error_nominal_pct']:>7.2f} {r['euler_bernoulli_m']:>12.5e} "
+              f"{r['error_pct']:>7.2f} {r['timoshenko_m']:>14.5e} "
+              f"{r['error_timoshenko_pct']:>7.2f} {r['unbalanced_force_ratio']:>8.1e} "
+              f"{r['wall_s']:>7.1f}")
+    failure = {} if args.no_failure else failure_block(results["failure"], rows, h_lat, args)
+    ok_defl = all(abs(r["error_pct"]) <= TARGET_DEFLECTION_PCT for r in rows)
+    print()
+    print(f"deflection target |error| <= {TARGET_DEFLECTION_PCT} % vs Euler-Bernoulli for the "
+          f"packed section h = 7√3r = {h_lat*1e3:.4f} mm: {'met' if ok_defl else 'MISSED'}; "
+          f"vs the nominal h = 6.196 mm: {max(abs(r['error_nominal_pct']) for r in rows):.2f} %")
+
+    summary = dict(
+        loads_N=loads,
+        tip_deflection_m=[r["tip_deflection_m"] for r in rows],
+        euler_bernoulli_m=[r["euler_bernoulli_m"] for r in rows],
+        error_pct=[r["error_pct"] for r in rows],
+        euler_bernoulli_definition="P L^3/(3 E I), I = b h^3/12, L = 0.201 m, h = 7 sqrt(3) r "
+                                   "(the section the hexagonal packing represents)",
+        euler_bernoulli_nominal_m=[r["euler_bernoulli_nominal_m"] for r in rows],
+        error_nominal_pct=[r["error_nominal_pct"] for r in rows],
+        timoshenko_m=[r["timoshenko_m"] for r in rows],
+        error_timoshenko_pct=[r["error_timoshenko_pct"] for r in rows],
+        unbalanced_force_ratio=[r["unbalanced_force_ratio"] for r in rows],
+        paper_tip_deflection_m=[PAPER_DEFLECTION.get(p) for p in loads],
+        paper_error_pct=PAPER_ERROR_PCT,
+        **failure,
         deflection_target_met=ok_defl,
-        failure_target_met=ok_fail,
         run_wall_s={k: v["wall_s"] for k, v in results.items()},
         notes=[
             "Beam: 7 rows of r = 0.5 mm discs (201/200 per row, 1404 discs, 3797 bonds), the "
@@ -239,7 +257,7 @@ def main():
         ],
         wall_s=time.time() - t_start,
     )
-    if not args.skip_plot:
+    if not args.skip_plot and 5000 in loads:
         png = os.path.join(args.out, "cantilever_5000N_sigma11.png")
         rc = subprocess.call(["/usr/bin/python3", os.path.join(ROOT, "scripts/plot_cantilever.py"),
                               os.path.join(args.out, "load_5000N/solid.h5"), png])
