@@ -14,20 +14,17 @@
 #include "common/checkpoint/StateArchive.hpp"
 #include "common/output/FrameWriter.hpp"
 #include "common/output/SeriesWriter.hpp"
+#include "tests/support/TempDir.hpp"
 
 using namespace sphdem;
 using sphdem::checkpoint::StateArchive;
 
 namespace {
-std::string tempPath(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / "sphdem_checkpoint_test";
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
-}
 bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 }  // namespace
 
 TEST(StateArchive, EveryTypeReadsBackBitForBit) {
+  const testutil::TempDir tmp("sphdem_checkpoint");
   StateArchive a;
   const std::vector<double> d{0.1, -0.0, 5e-324, std::numeric_limits<double>::max(), 1.0 / 3.0};
   a.put("d", d);
@@ -38,7 +35,7 @@ TEST(StateArchive, EveryTypeReadsBackBitForBit) {
   a.put("t", 0.1 + 0.2);
   a.put("n", 123456789012LL);
   a.put("flag", true);
-  const std::string path = tempPath("archive.h5");
+  const std::string path = tmp.file("archive.h5");
   a.write(path);
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));  // written beside, then renamed
   const StateArchive b = StateArchive::read(path);
@@ -63,9 +60,10 @@ TEST(StateArchive, EveryTypeReadsBackBitForBit) {
 }
 
 TEST(StateArchive, BadCheckpointsAreNamed) {
+  const testutil::TempDir tmp("sphdem_checkpoint");
   StateArchive a;
   a.put("x", std::vector<double>{1, 2, 3});
-  const std::string path = tempPath("bad.h5");
+  const std::string path = tmp.file("bad.h5");
   a.write(path);
   const StateArchive b = StateArchive::read(path);
   std::vector<double> v;
@@ -85,10 +83,10 @@ TEST(StateArchive, BadCheckpointsAreNamed) {
   EXPECT_NE(type.find("'x' has type float64"), std::string::npos) << type;
   const std::string size = message([&] { b.get("x", v, 4); });
   EXPECT_NE(size.find("has 3 values, expected 4"), std::string::npos) << size;
-  const std::string absent = message([&] { StateArchive::read(tempPath("absent.h5")); });
+  const std::string absent = message([&] { StateArchive::read(tmp.file("absent.h5")); });
   EXPECT_NE(absent.find("cannot open the checkpoint"), std::string::npos) << absent;
-  std::ofstream(tempPath("garbage.h5")) << "not hdf5";
-  const std::string garbage = message([&] { StateArchive::read(tempPath("garbage.h5")); });
+  std::ofstream(tmp.file("garbage.h5")) << "not hdf5";
+  const std::string garbage = message([&] { StateArchive::read(tmp.file("garbage.h5")); });
   EXPECT_NE(garbage.find("garbage.h5"), std::string::npos) << garbage;
 }
 
@@ -103,7 +101,8 @@ void writeFrame(output::FrameWriter& w, double t) {
 }  // namespace
 
 TEST(FrameWriterResume, KeepsTheFirstFramesAndContinuesTheNumbering) {
-  const std::string path = tempPath("resume.h5");
+  const testutil::TempDir tmp("sphdem_checkpoint");
+  const std::string path = tmp.file("resume.h5");
   {
     output::FrameWriter w(path);
     for (int k = 0; k < 5; ++k) writeFrame(w, k);  // frames 0..4; a checkpoint saw 3 of them
@@ -128,7 +127,8 @@ TEST(FrameWriterResume, KeepsTheFirstFramesAndContinuesTheNumbering) {
 }
 
 TEST(SeriesWriterResume, CutsTheRowsAfterTheCheckpoint) {
-  const std::string path = tempPath("series.h5");
+  const testutil::TempDir tmp("sphdem_checkpoint");
+  const std::string path = tmp.file("series.h5");
   {
     output::SeriesWriter s(path, "windows", {"a", "b"});
     for (int k = 0; k < 6; ++k) s.append({double(k), double(-k)});
@@ -149,7 +149,8 @@ TEST(SeriesWriterResume, CutsTheRowsAfterTheCheckpoint) {
 // Rows are written in blocks (SeriesWriter.hpp): every row must reach the file by flush(), by
 // the row limit, and by the destructor, in order, none twice.
 TEST(SeriesWriterBlocks, EveryRowReachesTheFileOnceInOrder) {
-  const std::string path = tempPath("series_blocks.h5");
+  const testutil::TempDir tmp("sphdem_checkpoint");
+  const std::string path = tmp.file("series_blocks.h5");
   const std::size_t n = output::SeriesWriter::kFlushRows + 7;
   {
     output::SeriesWriter s(path, "windows", {"a"});

@@ -8,12 +8,13 @@
 
 #include "common/Error.hpp"
 #include "common/output/FrameWriter.hpp"
+#include "tests/support/TempDir.hpp"
 
 using namespace sphdem::output;
 
 TEST(FrameWriter, FramesReadBackAfterEachFlush) {
-  auto dir = std::filesystem::temp_directory_path() / "sphdem_framewriter_test";
-  std::filesystem::create_directories(dir);
+  const sphdem::testutil::TempDir tmp("sphdem_framewriter");
+  const auto& dir = tmp.path();
   std::string path = (dir / "out.h5").string();
   {
     FrameWriter w(path);
@@ -50,7 +51,6 @@ TEST(FrameWriter, FramesReadBackAfterEachFlush) {
   EXPECT_NE(text.find("out.h5:/frames/000001/velocity"), std::string::npos);
   EXPECT_NE(text.find("TopologyType=\"Polyline\""), std::string::npos);
   EXPECT_NE(text.find("<Time Value=\"0.1\"/>"), std::string::npos);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(FrameWriter, UnwritableDirectoryIsAClearError) {

@@ -2,10 +2,8 @@
 // receiver must read the original arrays, the relay's own sequence number and the changed
 // fields, exactly as if the relay had encoded the message itself.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
-#include <filesystem>
 #include <stdexcept>
 #include <string>
 
@@ -13,6 +11,7 @@
 #include "InterfaceData.hpp"
 #include "InterfaceWire.hpp"
 #include "Messages.hpp"
+#include "tests/support/TempDir.hpp"
 
 using namespace sphdem::coupling;
 
@@ -22,16 +21,15 @@ std::optional<Received> receiveWithin(Channel& c, int ms = 3000) {
   return c.receive(std::chrono::milliseconds(ms));
 }
 
-/// A hub and its two peers over ipc in a fresh directory; the fluid has said hello, so the
-/// hub knows its routing id.
+/// A hub and its two peers over ipc in a fresh directory (removed after the channels close);
+/// the fluid has said hello, so the hub knows its routing id.
 struct Relay {
-  std::filesystem::path dir;
+  sphdem::testutil::TempDir dir;
   std::string endpoint;
   Channel hub, solid, fluid;
   explicit Relay(const std::string& name)
-      : dir(std::filesystem::temp_directory_path() /
-            (name + "_" + std::to_string(::getpid()))),
-        endpoint(prepare(dir)),
+      : dir(name),
+        endpoint("ipc://" + dir.file("c.sock")),
         hub(Channel::Kind::Router, endpoint),
         solid(Channel::Kind::Dealer, endpoint, "solid"),
         fluid(Channel::Kind::Dealer, endpoint, "fluid") {
@@ -39,11 +37,6 @@ struct Relay {
     hello.mutable_heartbeat()->set_time(0);
     fluid.send(hello);
     if (!receiveWithin(hub)) throw std::runtime_error("the hub heard no hello");
-  }
-  ~Relay() { std::filesystem::remove_all(dir); }
-  static std::string prepare(const std::filesystem::path& d) {
-    std::filesystem::create_directories(d);
-    return "ipc://" + (d / "c.sock").string();
   }
 };
 

@@ -6,24 +6,16 @@
 #include <filesystem>
 #include <future>
 #include <string>
-#include <unistd.h>
 
 #include "Coupler.hpp"
 #include "Participant.hpp"
+#include "tests/support/TempDir.hpp"
 
 namespace sphdem::coupling::testing {
 
 class CouplerFixture : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("sphdem_coupler_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-    endpoint_ = "ipc://" + (dir_ / "c.ipc").string();
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
+  void SetUp() override { endpoint_ = "ipc://" + (dir_ / "c.ipc").string(); }
 
   CouplerOptions couplerOptions(std::uint64_t windows = 4, double timeout = 5.0) const {
     CouplerOptions o;
@@ -63,7 +55,9 @@ class CouplerFixture : public ::testing::Test {
     return "";
   }
 
-  std::filesystem::path dir_;
+  // A fixture object per test: each test has its own directory, removed after it.
+  const testutil::TempDir tmp_{"sphdem_coupler"};
+  const std::filesystem::path dir_ = tmp_.path();
   std::string endpoint_;
 };
 

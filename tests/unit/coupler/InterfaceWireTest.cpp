@@ -5,12 +5,10 @@
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/io/zero_copy_stream_impl_lite.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <bit>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 #include <limits>
 #include <random>
 #include <string>
@@ -20,6 +18,7 @@
 #include "InterfaceWire.hpp"
 #include "Messages.hpp"
 #include "Protocol.hpp"
+#include "tests/support/TempDir.hpp"
 
 using namespace sphdem::coupling;
 using google::protobuf::io::CodedOutputStream;
@@ -383,9 +382,8 @@ TEST(InterfaceWire, AnyBytesItAcceptsProtobufReadsAlike) {
 
 TEST(InterfaceWire, ChannelFallsBackToProtobufForOtherEncodings) {
   // A third-party sender that writes its arrays unpacked: the channel must still deliver them.
-  const auto dir = std::filesystem::temp_directory_path() / ("sphdem_wire_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::string endpoint = "ipc://" + (dir / "w.sock").string();
+  const sphdem::testutil::TempDir dir("sphdem_wire");  // removed after the sockets close
+  const std::string endpoint = "ipc://" + dir.file("w.sock");
   Channel hub(Channel::Kind::Router, endpoint);
   zmq::context_t ctx(1);
   zmq::socket_t peer(ctx, zmq::socket_type::dealer);
@@ -418,5 +416,4 @@ TEST(InterfaceWire, ChannelFallsBackToProtobufForOtherEncodings) {
   EXPECT_EQ(s.x, (std::vector<double>{4.5, 5.5}));
   EXPECT_EQ(s.radius, (std::vector<double>{8.5, 9.5}));
   peer.close();
-  std::filesystem::remove_all(dir);
 }

@@ -9,6 +9,7 @@
 
 #include "InterfaceData.hpp"
 #include "Participant.hpp"
+#include "tests/support/TempDir.hpp"
 
 using namespace sphdem::coupling;
 
@@ -16,7 +17,8 @@ TEST(Participant, NoCouplerIsADeadlineNotAHang) {
   ParticipantOptions o;
   o.name = "lonely";
   o.role = Role::Solid;
-  o.endpoint = "ipc:///tmp/sphdem_no_coupler_here.ipc";
+  const sphdem::testutil::TempDir tmp("sphdem_no_coupler");  // nothing listens in it
+  o.endpoint = "ipc://" + tmp.file("coupler.ipc");
   o.connectTimeoutSeconds = 0.3;
   Participant p(o);
   auto t0 = std::chrono::steady_clock::now();

@@ -3,11 +3,10 @@
 // re-evaluates forces from the state of the previous step (the case that once lost P/ρ²).
 #include <gtest/gtest.h>
 
-#include <filesystem>
-
 #include "common/Error.hpp"
 #include "common/checkpoint/StateArchive.hpp"
 #include "fluid_sph/FluidSolver.hpp"
+#include "tests/support/TempDir.hpp"
 
 using namespace sphdem;
 using namespace sphdem::fluid;
@@ -73,8 +72,8 @@ TEST(FluidCheckpoint, RestoredSolverContinuesBitForBit) {
   runWindows(a, 10, before);
   checkpoint::StateArchive saved;
   a.saveState(saved);
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "sphdem_fluid_checkpoint.h5").string();
+  const testutil::TempDir tmp("sphdem_fluid_checkpoint");
+  const std::string path = tmp.file("checkpoint.h5");
   saved.write(path);
   runWindows(a, 10, fa);
 

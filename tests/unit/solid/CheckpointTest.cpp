@@ -2,12 +2,11 @@
 // bit: bonds breaking, contacts with shear history and the damping included.
 #include <gtest/gtest.h>
 
-#include <filesystem>
-
 #include "SolidTestUtil.hpp"
 #include "common/Error.hpp"
 #include "common/checkpoint/StateArchive.hpp"
 #include "solid_dem/solver/Solver.hpp"
+#include "tests/support/TempDir.hpp"
 
 using namespace sphdem;
 using namespace sphdem::solid;
@@ -48,8 +47,8 @@ TEST(SolidCheckpoint, RestoredSolverContinuesBitForBit) {
   for (int k = 0; k < 150; ++k) a.step(a.stableTimeStep());
   checkpoint::StateArchive saved;
   a.saveState(saved);
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "sphdem_solid_checkpoint.h5").string();
+  const testutil::TempDir tmp("sphdem_solid_checkpoint");
+  const std::string path = tmp.file("checkpoint.h5");
   saved.write(path);
   for (int k = 0; k < 150; ++k) a.step(a.stableTimeStep());
 

@@ -8,13 +8,14 @@
 #include "common/config/CaseFile.hpp"
 #include "common/output/FrameWriter.hpp"
 #include "solid_dem/solver/StandaloneRun.hpp"
+#include "tests/support/TempDir.hpp"
 
 using namespace sphdem;
 using namespace sphdem::solid;
 
 TEST(SolidOutput, FramesAndResultReadBack) {
-  const std::string dir = (std::filesystem::temp_directory_path() / "solid_output_test").string();
-  std::filesystem::remove_all(dir);
+  const testutil::TempDir tmp("sphdem_solid_output");
+  const std::string dir = tmp.file("run");
   const std::string toml =
       "[case]\nname = \"plate\"\nend_time = 2e-6\ngravity = [0, -9.81]\n"
       "[output]\nframe_interval = 1e-6\n"
@@ -22,7 +23,7 @@ TEST(SolidOutput, FramesAndResultReadBack) {
       "tensile_strength = 310e6\n"
       "[[solid.bodies]]\nsize = [0.004, 0.002]\nradius = 0.0005\n"
       "[[solid.boundaries]]\nname = \"left\"\nmax = [0.0011, 1]\nmin = [-1, -1]\n";
-  const std::string path = dir + ".toml";
+  const std::string path = tmp.file("case.toml");
   { std::ofstream(path) << toml; }
   auto c = loadSolidCase(config::CaseFile(path));
   runStandalone(c, {dir, 1});
@@ -52,6 +53,4 @@ TEST(SolidOutput, FramesAndResultReadBack) {
   text << r.rdbuf();
   EXPECT_NE(text.str().find("\"stop_reason\": \"end_time\""), std::string::npos);
   EXPECT_NE(text.str().find("\"particles\": 7"), std::string::npos);
-  std::filesystem::remove_all(dir);
-  std::filesystem::remove(path);
 }
