@@ -1,7 +1,11 @@
 // The coupler with two in-process participants: the window scheme, the third-law residual,
 // the record, and the refusals and failures named by their messages.
 #include <hdf5.h>
+#include <spdlog/sinks/ringbuffer_sink.h>
+#include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <thread>
@@ -45,9 +49,10 @@ void runSolid(const ParticipantOptions& o, std::vector<double>* receivedFx,
 }
 
 /// A fluid whose force on particle k is a spring towards x = 0 (f = -1000 x), with the
-/// reaction it felt reported as the exact opposite sum.
+/// reaction it felt reported as the exact opposite sum, plus (n + 1) `reactionError` in window
+/// n: a fluid that breaks the third law by a known amount.
 void runFluid(const ParticipantOptions& o, std::vector<double>* sentFx,
-              std::vector<bool>* finals = nullptr) {
+              std::vector<bool>* finals = nullptr, std::array<double, 2> reactionError = {0, 0}) {
   Participant p(o);
   p.initialize();
   InterfaceState s;
@@ -67,6 +72,9 @@ void runFluid(const ParticipantOptions& o, std::vector<double>* sentFx,
         f.reactionX -= f.fx[k];
         f.reactionY -= f.fy[k];
       }
+      const double n = static_cast<double>(s.window) + 1.0;
+      f.reactionX += n * reactionError[0];
+      f.reactionY += n * reactionError[1];
       sentFx->insert(sentFx->end(), f.fx.begin(), f.fx.end());
       p.writeForces(f);
     }
@@ -113,6 +121,62 @@ TEST_F(CouplerFixture, RelaysEveryWindowAndRecordsIt) {
   auto ids = output::readDataset(rec, "/messages/w000002/state/ids");
   EXPECT_EQ(ids, (std::vector<double>{7, 3, 11}));
   EXPECT_GE(output::readDataset(rec, "/windows/fluid_compute_s")[0], 0.0);
+}
+
+// The residual is what shows a fluid whose forces and reaction disagree: a fluid whose reaction
+// is off by (n + 1) (3, 4) N in window n must give |(3, 4)| (n + 1) = 5, 10, 15, 20 N, in the
+// record and as the largest. The coupler's policy (Coupler::runWindow): it records the residual
+// and reports the largest (coupling.h5 attribute; main's closing log line); it has no limit, so it
+// neither warns nor stops: the run ends normally and the solid gets the fluid's forces as sent.
+TEST_F(CouplerFixture, ThirdLawResidualIsTheMismatchOfAFluidsReaction) {
+  // Everything logged at warn or above while the run lasts (the coupler and both participants
+  // log to the default logger), to show that nothing warns.
+  auto warnings = std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(16);
+  warnings->set_level(spdlog::level::warn);
+  struct Attach {
+    std::shared_ptr<spdlog::sinks::sink> sink;
+    explicit Attach(std::shared_ptr<spdlog::sinks::sink> s) : sink(std::move(s)) {
+      spdlog::default_logger()->sinks().push_back(sink);
+    }
+    ~Attach() {
+      auto& sinks = spdlog::default_logger()->sinks();
+      sinks.erase(std::remove(sinks.begin(), sinks.end(), sink), sinks.end());
+    }
+  } attach(warnings);
+  ASSERT_TRUE(spdlog::default_logger()->should_log(spdlog::level::warn));
+
+  auto o = couplerOptions(4);
+  Coupler coupler(o);
+  std::vector<WindowRecord> records;
+  coupler.onWindow([&](const WindowRecord& w) { records.push_back(w); });
+  auto hub = std::async(std::launch::async, [&] { coupler.run(); });
+  std::vector<double> received, sent;
+  auto solid =
+      std::async(std::launch::async, [&] { runSolid(participantOptions(Role::Solid), &received); });
+  auto fluid = std::async(std::launch::async, [&] {
+    runFluid(participantOptions(Role::Fluid), &sent, nullptr, {3.0, 4.0});
+  });
+  // Not stopped, not warned, not corrected (relayed bitwise).
+  ASSERT_EQ(errorOf(solid), "");
+  ASSERT_EQ(errorOf(fluid), "");
+  ASSERT_EQ(errorOf(hub), "");
+  EXPECT_EQ(warnings->last_formatted(), std::vector<std::string>{});
+  EXPECT_EQ(received, sent);
+
+  // The forces are ~100 N summed over three particles, and (3, 4) (n + 1) is added to their
+  // opposite sum: the residual is the error's length to the round-off of those sums (~1e-13
+  // N), so 1e-9 N is loose yet far below the 5 N steps. (A coupler that took |sum f - R|
+  // would give ~2 |sum f| ~ 660 N; one that ignored R, ~330 N.)
+  ASSERT_EQ(records.size(), 4u);
+  const auto residual = output::readDataset(o.recordPath, "/windows/residual");
+  ASSERT_EQ(residual.size(), 4u);
+  for (std::size_t n = 0; n < 4; ++n) {
+    const double expected = 5.0 * static_cast<double>(n + 1);
+    EXPECT_NEAR(records[n].residual, expected, 1e-9) << "window " << n;
+    EXPECT_NEAR(residual[n], expected, 1e-9) << "window " << n;
+  }
+  EXPECT_NEAR(coupler.largestResidual(), 20.0, 1e-9);
+  EXPECT_NEAR(output::readAttribute(o.recordPath, "/windows", "largest_residual"), 20.0, 1e-9);
 }
 
 // The coupler forwards each message's bytes with its own sequence number and final_window
