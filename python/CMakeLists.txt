@@ -51,8 +51,9 @@ foreach(suite test_case test_interface test_lifecycle test_coupler_integration)
 endforeach()
 
 # The LAMMPS solid (solid_lammps/, a Python participant too): its [solid] checks, its lattice and
-# a 10-window coupled run through the real coupler. The coupled part is skipped where
-# python3-lammps is missing.
+# a 10-window coupled run through the real coupler. The engine and coupled parts are skipped where
+# the module lammps is absent (python3-lammps not installed); one that is there but does not open
+# fails them.
 add_test(NAME solid_lammps.test_lammps_solid
          COMMAND ${SPHDEM_PYTHON} -m unittest -v tests.test_lammps_solid
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../solid_lammps)

@@ -1,5 +1,6 @@
 """The LAMMPS solid: its [solid] checks, its lattice, and a short coupled run through the real
-coupler with the fake fluid (skipped without python3-lammps or SPHDEM_COUPLER)."""
+coupler with the fake fluid (skipped without python3-lammps or SPHDEM_COUPLER). Where the module
+lammps is there, the engine must open: one that does not is a failure, not a skip."""
 import math
 import os
 import shutil
@@ -133,20 +134,36 @@ class LatticeTest(unittest.TestCase):
         self.assertAlmostEqual(y[row == 1][0] - y[row == 0][0], math.sqrt(3) * 0.0005, delta=1e-15)
 
 
-def lammps_available() -> bool:
+def lammps_missing() -> str:
+    """Why the LAMMPS tests are skipped: the module lammps itself is absent (python3-lammps not
+    installed); "" when it is there. Nothing else is a reason to skip: a module that is there
+    but fails to import, or an engine that does not open, fails the tests with its error."""
     try:
-        sys.path.insert(0, HERE)
+        import lammps  # noqa: F401
+    except ModuleNotFoundError as e:
+        if e.name == "lammps":
+            return f"needs python3-lammps ({e})"
+    except Exception:  # a broken install: the tests import it again, and fail showing why
+        pass
+    return ""
+
+
+LAMMPS_MISSING = lammps_missing()
+
+
+@unittest.skipIf(LAMMPS_MISSING, LAMMPS_MISSING)
+class EngineTest(unittest.TestCase):
+    """LAMMPS alone: it opens; the force set for a window acts over exactly that window."""
+
+    def test_the_engine_opens(self):
+        # The engine as lammps_solid.py opens it (Debian's library lookup included); an error
+        # here (liblammps not found, a LAMMPS that refuses its arguments) fails with its text.
         from lammps_engine import open_lammps
         lmp = open_lammps(os.devnull)
-        lmp.close()
-        return True
-    except Exception:
-        return False
-
-
-@unittest.skipUnless(lammps_available(), "needs python3-lammps")
-class EngineTest(unittest.TestCase):
-    """LAMMPS alone: the force set for a window acts over exactly that window."""
+        try:
+            self.assertGreater(lmp.version(), 0)
+        finally:
+            lmp.close()
 
     def engine(self, d):
         from lammps_engine import LammpsSolid
@@ -188,8 +205,8 @@ class EngineTest(unittest.TestCase):
             shutil.rmtree(d, ignore_errors=True)
 
 
-@unittest.skipUnless(os.environ.get("SPHDEM_COUPLER") and lammps_available(),
-                     "needs SPHDEM_COUPLER and python3-lammps")
+@unittest.skipUnless(os.environ.get("SPHDEM_COUPLER"), "needs SPHDEM_COUPLER")
+@unittest.skipIf(LAMMPS_MISSING, LAMMPS_MISSING)
 class CoupledRunTest(unittest.TestCase):
     def test_the_gate_deflects_downstream_through_the_coupler(self):
         d = tempfile.mkdtemp(prefix="lammps_solid_")
@@ -244,8 +261,8 @@ def build_dir():
                                         os.X_OK) else ""
 
 
-@unittest.skipUnless(build_dir() and lammps_available(),
-                     "needs SPHDEM_COUPLER beside a built fluid_sph, and python3-lammps")
+@unittest.skipUnless(build_dir(), "needs SPHDEM_COUPLER beside a built fluid_sph")
+@unittest.skipIf(LAMMPS_MISSING, LAMMPS_MISSING)
 class RealFluidGateTest(unittest.TestCase):
     """The first 2 ms (100 windows) of configs/elastic_gate_lammps.toml: fluid_sph, the coupler
     and LAMMPS through scripts/run_coupled.sh. The blow-up this case had needs ~0.1 s to show
