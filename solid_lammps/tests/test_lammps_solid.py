@@ -1,6 +1,7 @@
 """The LAMMPS solid: its [solid] checks, its lattice, and a short coupled run through the real
 coupler with the fake fluid (skipped without python3-lammps or SPHDEM_COUPLER). Where the module
 lammps is there, the engine must open: one that does not is a failure, not a skip."""
+import contextlib
 import math
 import os
 import shutil
@@ -13,8 +14,10 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.join(os.path.dirname(HERE), "tests", "support"))
 
 import lattice  # noqa: E402
+import process_group  # noqa: E402
 import solid_config  # noqa: E402
 from schema import ConfigError  # noqa: E402
 
@@ -216,22 +219,21 @@ class CoupledRunTest(unittest.TestCase):
                 f.write(case_text(end_time=0.01))
             run = os.path.join(d, "run")
             os.makedirs(run)
-            procs = [subprocess.Popen([os.environ["SPHDEM_COUPLER"], case, "--out", run],
-                                      stdout=subprocess.PIPE, stderr=subprocess.STDOUT),
-                     subprocess.Popen([sys.executable, os.path.join(HERE, "fake_fluid.py"), case,
-                                       "--out", run, "--pressure", "200", "--ramp", "0",
-                                       "--below", "0.079"], stdout=subprocess.PIPE,
-                                      stderr=subprocess.STDOUT),
-                     subprocess.Popen([sys.executable, os.path.join(HERE, "lammps_solid.py"), case,
-                                       "--out", run], stdout=subprocess.PIPE,
-                                      stderr=subprocess.STDOUT)]
-            outs = []
-            for p in procs:
-                try:
-                    outs.append(p.communicate(timeout=30)[0].decode())
-                except subprocess.TimeoutExpired:
-                    p.kill()
-                    outs.append(p.communicate()[0].decode())
+            cmds = [[os.environ["SPHDEM_COUPLER"], case, "--out", run],
+                    [sys.executable, os.path.join(HERE, "fake_fluid.py"), case, "--out", run,
+                     "--pressure", "200", "--ramp", "0", "--below", "0.079"],
+                    [sys.executable, os.path.join(HERE, "lammps_solid.py"), case, "--out", run]]
+            # However the block is left, none of the three is left running.
+            with contextlib.ExitStack() as started:
+                procs = [started.enter_context(process_group.started(
+                    cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)) for cmd in cmds]
+                outs = []
+                for p in procs:
+                    try:
+                        outs.append(p.communicate(timeout=30)[0].decode())
+                    except subprocess.TimeoutExpired:
+                        process_group.kill_group(p)
+                        outs.append(p.communicate()[0].decode())
             for p, out in zip(procs, outs):
                 self.assertEqual(p.returncode, 0, "\n".join(outs))
             import h5py
@@ -281,9 +283,8 @@ class RealFluidGateTest(unittest.TestCase):
             with open(case, "w") as f:
                 f.write(text)
             run = os.path.join(d, "run")
-            r = subprocess.run([os.path.join(root, "scripts", "run_coupled.sh"), case, "--out",
-                                run, "--build", build_dir()], capture_output=True, text=True,
-                               timeout=60)
+            r = process_group.run([os.path.join(root, "scripts", "run_coupled.sh"), case,
+                                   "--out", run, "--build", build_dir()], timeout=60)
             self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
             import h5py
             with h5py.File(os.path.join(run, "coupling.h5"), "r") as h5:

@@ -7,7 +7,7 @@ the launch script exit non-zero and name it.
 Run by ctest with SPHDEM_BUILD set to the build directory."""
 import os
 import shutil
-import subprocess
+import sys
 import tempfile
 import unittest
 
@@ -18,11 +18,14 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 BUILD = os.environ.get("SPHDEM_BUILD", os.path.join(ROOT, "build"))
 CASE = os.path.join(HERE, "gate_tiny.toml")
+sys.path.insert(0, os.path.join(ROOT, "tests", "support"))
+import process_group  # noqa: E402
 
 
 def launch(case, out, timeout=240):
-    return subprocess.run([os.path.join(ROOT, "scripts", "run_coupled.sh"), case, "--out", out,
-                           "--build", BUILD], capture_output=True, text=True, timeout=timeout)
+    """The launch script, killed with its three processes if it outlasts `timeout`."""
+    return process_group.run([os.path.join(ROOT, "scripts", "run_coupled.sh"), case, "--out", out,
+                              "--build", BUILD], timeout=timeout)
 
 
 class CoupledStackTest(unittest.TestCase):

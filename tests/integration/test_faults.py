@@ -24,6 +24,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 BUILD = os.environ.get("SPHDEM_BUILD", os.path.join(ROOT, "build"))
 CASE = os.path.join(HERE, "gate_tiny.toml")
+sys.path.insert(0, os.path.join(ROOT, "tests", "support"))
+import process_group  # noqa: E402
 
 # Deadline for these tests: a peer silent this long is dead. Heartbeats every 0.25 s.
 TIMEOUT = 2.0
@@ -48,9 +50,11 @@ def case_text(end_time, checkpoint_interval=0.0):
 
 
 def launch(case, out, *args, env=None):
+    """The launch script, as a context manager: when the block is left (a timeout, a failed
+    assertion) whatever is left of it and its three processes is killed."""
     cmd = [os.path.join(ROOT, "scripts", "run_coupled.sh"), case, "--out", out, "--build", BUILD]
-    return subprocess.Popen(cmd + list(args), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True, env=env)
+    return process_group.started(cmd + list(args), stdout=subprocess.PIPE,
+                                 stderr=subprocess.PIPE, text=True, env=env)
 
 
 def read_pids(out, deadline=60):
@@ -111,8 +115,7 @@ class KillTest(unittest.TestCase):
         # The launch script would kill survivors after its grace time; make it long, so what
         # is measured is the survivors stopping by themselves.
         env = dict(os.environ, SPHDEM_STOP_GRACE="30")
-        proc = launch(self.case, out, env=env)
-        try:
+        with launch(self.case, out, env=env) as proc:
             pids = read_pids(out)
             t_end = time.time() + 60
             while windows_done(out) < 30 and time.time() < t_end:  # frames written on both sides
@@ -130,9 +133,6 @@ class KillTest(unittest.TestCase):
                         stopped[s] = time.monotonic() - t_kill
                 time.sleep(0.02)
             stdout, stderr = proc.communicate(timeout=60)
-        finally:
-            if proc.poll() is None:
-                proc.kill()
         self.assertEqual(set(stopped), set(survivors), f"still running 30 s after the kill: {stopped}")
         print(f"\nkill -9 {victim}: " + ", ".join(f"{s} stopped after {t:.2f} s" for s, t in stopped.items()),
               file=sys.stderr)
@@ -193,26 +193,26 @@ class RestartTest(unittest.TestCase):
 
     def test_restart_matches_an_uninterrupted_run_bitwise(self):
         whole = os.path.join(self.dir, "whole")
-        p = launch(self.case, whole)
-        out, err = p.communicate(timeout=300)
+        with launch(self.case, whole) as p:
+            out, err = p.communicate(timeout=300)
         self.assertEqual(p.returncode, 0, out + err)
 
         cut = os.path.join(self.dir, "cut")
-        p = launch(self.case, cut)
-        pids = read_pids(cut)
         latest = os.path.join(cut, "checkpoints", "latest")
-        t_end = time.time() + 120
-        while not os.path.exists(latest) and time.time() < t_end and p.poll() is None:
-            time.sleep(0.02)
-        self.assertTrue(os.path.exists(latest), "no checkpoint was completed")
-        os.kill(pids["fluid"], signal.SIGKILL)
-        out, err = p.communicate(timeout=60)
+        with launch(self.case, cut) as p:
+            pids = read_pids(cut)
+            t_end = time.time() + 120
+            while not os.path.exists(latest) and time.time() < t_end and p.poll() is None:
+                time.sleep(0.02)
+            self.assertTrue(os.path.exists(latest), "no checkpoint was completed")
+            os.kill(pids["fluid"], signal.SIGKILL)
+            out, err = p.communicate(timeout=60)
         self.assertNotEqual(p.returncode, 0, "the run ended before the kill: make it longer")
         self.assertLess(windows_done(cut), 300)
         first = open(latest).read().strip()
 
-        p = launch(self.case, cut, "--restart")
-        out, err = p.communicate(timeout=300)
+        with launch(self.case, cut, "--restart") as p:
+            out, err = p.communicate(timeout=300)
         self.assertEqual(p.returncode, 0, out + err)
         self.assertIn(f"restarting at window {int(first[1:])}", open(os.path.join(cut, "coupler.out")).read())
 

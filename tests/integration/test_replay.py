@@ -9,7 +9,7 @@ Run by ctest with SPHDEM_BUILD set to the build directory."""
 import os
 import re
 import shutil
-import subprocess
+import sys
 import tempfile
 import unittest
 
@@ -19,6 +19,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 BUILD = os.environ.get("SPHDEM_BUILD", os.path.join(ROOT, "build"))
 CASE = os.path.join(HERE, "gate_tiny.toml")
+sys.path.insert(0, os.path.join(ROOT, "tests", "support"))
+import process_group  # noqa: E402
 
 
 def final_frame(path):
@@ -38,9 +40,8 @@ class ReplayTest(unittest.TestCase):
         with open(cls.case, "w") as f:
             f.write(text)
         cls.run_dir = os.path.join(cls.dir, "run")
-        r = subprocess.run([os.path.join(ROOT, "scripts", "run_coupled.sh"), cls.case, "--out",
-                            cls.run_dir, "--build", BUILD, "--threads", "1"],
-                           capture_output=True, text=True, timeout=120)
+        r = process_group.run([os.path.join(ROOT, "scripts", "run_coupled.sh"), cls.case, "--out",
+                               cls.run_dir, "--build", BUILD, "--threads", "1"], timeout=120)
         assert r.returncode == 0, r.stdout + r.stderr
         cls.record = os.path.join(cls.run_dir, "coupling.h5")
 
@@ -49,10 +50,9 @@ class ReplayTest(unittest.TestCase):
         shutil.rmtree(cls.dir, ignore_errors=True)
 
     def replay(self, side, out, case=None, extra=()):
-        return subprocess.run([os.path.join(ROOT, "scripts", "replay.sh"), self.record, "--for",
-                               side, case or self.case, "--out", out, "--build", BUILD,
-                               "--threads", "1", *extra],
-                              capture_output=True, text=True, timeout=120)
+        return process_group.run([os.path.join(ROOT, "scripts", "replay.sh"), self.record,
+                                  "--for", side, case or self.case, "--out", out, "--build", BUILD,
+                                  "--threads", "1", *extra], timeout=120)
 
     def test_record_holds_the_schedule_for_replay(self):
         with h5py.File(self.record, "r") as f:
