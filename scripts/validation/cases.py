@@ -148,6 +148,7 @@ def dam_break(tier: str) -> Case:
 
 E, SIGMA_ULT, L, H_NOM = 70e9, 310e6, 0.201, 0.006196
 PAPER_DEM = {50: 1.002417e-4, 500: 1.00247e-3, 5000: 1.002286e-2}
+PAPER_ERROR_PCT = {50: 2.78, 500: 2.78, 5000: 2.76}  # Table 2's error column
 
 
 def euler_bernoulli_nominal(p: float) -> float:
@@ -164,13 +165,18 @@ def cantilever(tier: str) -> Case:
                    lambda s, i=i: s["tip_deflection_m"][i],
                    Tolerance(rel=1e-4, why="the equilibrium stop (unbalanced force 1e-6) "
                              "converges it to ~1e-6"),
-                   paper=PAPER_DEM[p], reference=euler_bernoulli_nominal(p),
+                   paper=PAPER_DEM[p], paper_note="its DEM, Table 2",
+                   reference=euler_bernoulli_nominal(p),
                    reference_note="Euler–Bernoulli, h = 6.196 mm", digits=6),
+            Figure(f"deflection_{p}N_error_nominal_pct", f"tip deflection at {p} N against "
+                   "Euler–Bernoulli for h = 6.196 mm (Table 1's section)", "%",
+                   lambda s, i=i: s["error_nominal_pct"][i],
+                   Tolerance(abs=0.01, why="percentage points: 0.01 % of the deflection"),
+                   paper=PAPER_ERROR_PCT[p], paper_note="its DEM against the same"),
             Figure(f"deflection_{p}N_error_pct", f"tip deflection at {p} N against "
                    "Euler–Bernoulli for the packed section h = 7√3 r", "%",
                    lambda s, i=i: s["error_pct"][i],
                    Tolerance(abs=0.01, why="percentage points: 0.01 % of the deflection"),
-                   paper=2.78, reference_note="paper: its DEM 2.78 % above E–B(6.196 mm)",
                    target=Target("within", 1.0, ref=0.0), headline=p == 50),
         ]
     if full:
@@ -179,7 +185,7 @@ def cantilever(tier: str) -> Case:
                    lambda s: s["failure_load_N"],
                    Tolerance(rel=1e-3, why="0.1 %: the tip moves 0.02 m/s, so a break one step "
                              "earlier or later changes the load by far less"),
-                   paper=10322.1, reference=SIGMA_ULT * (H_NOM ** 2 / 6) / L,
+                   paper=10322.1, paper_note="Table 3", reference=SIGMA_ULT * (H_NOM ** 2 / 6) / L,
                    reference_note="σ_ult Z / L (Eqs. 32–33)",
                    target=Target("within", 0.05, ref=SIGMA_ULT * (H_NOM ** 2 / 6) / L,
                                  relative=True), headline=True),
@@ -193,7 +199,7 @@ def cantilever(tier: str) -> Case:
     cmd = lambda c: ([PY, script("validate_cantilever.py"), "--out", c.out, "--config-dir",
                       c.config_dir, "--solid-dem", os.path.join(c.build, "solid_dem",
                                                                  "solid_dem"),
-                      "--jobs", "1" if not full else "2"]
+                      "--jobs", "1"]
                      + ([] if full else ["--loads", "50", "--no-failure"]))
     outputs = [f"load_{p}N/solid.h5" for p in loads] + (["failure/solid.h5"] if full else [])
     return Case("cantilever", tier, "Tip-loaded cantilever (paper §2.3, Tables 2–3)" +
@@ -266,14 +272,14 @@ def breaking_gate(tier: str) -> Case:
     figs = [
         Figure("first_break_t_s", "first bond break: time", "s", lambda s: s["first_break_t"],
                Tolerance(abs=1e-5, why="one coupling window"), paper=0.12,
-               reference_note="paper §5: about 0.12 s", headline=True),
+               paper_note="about, §5", headline=True),
         Figure("first_break_x_m", "first bond break: x (clamp's water face 0.1 m)", "m",
                lambda s: s["first_break_xy"][0],
                Tolerance(abs=2.5e-4, why="half a disc radius: another bond moves it by ≥ r")),
         Figure("first_break_y_m", "first bond break: height above the bed (clamp top 2.8 mm)",
                "m", lambda s: s["first_break_xy"][1],
                Tolerance(abs=2.5e-4, why="half a disc radius"),
-               reference_note="paper: near the clamp", target=Target("<=", 0.01)),
+               paper_note="near the clamp", target=Target("<=", 0.01)),
         Figure("first_break_mode", "first bond break: mode", "", lambda s: s["first_break_mode"],
                exact("a label")),
         Figure("broken_bonds", f"broken bonds at the end ({'0.1' if quick else '0.3'} s)", "",

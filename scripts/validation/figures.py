@@ -108,6 +108,7 @@ class Figure:
     get: Callable[[dict], Any]
     tol: Tolerance
     paper: Any = None
+    paper_note: str = ""
     reference: Any = None
     reference_note: str = ""
     target: Optional[Target] = None
@@ -125,7 +126,7 @@ class Value:
     def as_json(self) -> dict:
         f = self.figure
         return {"label": f.label, "unit": f.unit, "value": self.value, "paper": f.paper,
-                "reference": f.reference, "reference_note": f.reference_note,
+                "paper_note": f.paper_note, "reference": f.reference, "reference_note": f.reference_note,
                 "target": f.target.describe() if f.target else None, "met": self.met,
                 "tolerance": f.tol.as_json(), "digits": f.digits, "headline": f.headline}
 

@@ -18,9 +18,11 @@ def _met(v) -> str:
     return {True: "met", False: "**missed**", None: "—"}[v]
 
 
-def _num(x, unit="", digits=4) -> str:
-    s = fmt(x, digits)
-    return s if s == "—" or not unit or unit in ("",) else s
+def _with_note(value, note: str, digits: int) -> str:
+    """A published number and where it comes from: '3.47 (Koshizuka & Oka 1996)'."""
+    if value is None:
+        return note or "—"
+    return fmt(value, digits) + (f" ({note})" if note else "")
 
 
 def _meta_line(meta: dict, total_s: float) -> str:
@@ -29,19 +31,21 @@ def _meta_line(meta: dict, total_s: float) -> str:
             f"{meta.get('build_type') or '?'} build, {total_s / 60:.1f} min in all")
 
 
-def _row(f: dict, with_tol: bool) -> str:
+def _cells(f: dict) -> list:
     d = f.get("digits", 4)
-    ref = _num(f["reference"], digits=d)
-    if f.get("reference_note") and f["reference"] is not None:
-        ref += f" ({f['reference_note']})"
-    elif f.get("reference_note"):
-        ref = f["reference_note"]
-    cells = [f["label"], f["unit"] or "", fmt(f["value"], d), _num(f["paper"], digits=d), ref,
-             f["target"] or "—", _met(f["met"])]
-    if with_tol:
-        t = f["tolerance"]
-        cells.append(t["rule"] + (f": {t['why']}" if t.get("why") else ""))
-    return "| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |"
+    return [fmt(f["value"], d), _with_note(f["paper"], f.get("paper_note", ""), d),
+            _with_note(f["reference"], f.get("reference_note", ""), d), f["target"] or "—",
+            _met(f["met"])]
+
+
+def _line(cells) -> str:
+    return "| " + " | ".join(str(c).replace("|", "\\|") for c in cells) + " |"
+
+
+def _row(f: dict) -> str:
+    t = f["tolerance"]
+    return _line([f["label"], f["unit"] or ""] + _cells(f) +
+                 [t["rule"] + (f": {t['why']}" if t.get("why") else "")])
 
 
 def _total(results: dict) -> float:
@@ -72,7 +76,7 @@ def validation_md(results: dict) -> str:
                 f"{c['baseline']}.", "",
                 "| figure | unit | ours | paper | reference | target | met | tolerance |",
                 "|---|---|---|---|---|---|---|---|"]
-        out += [_row(f, True) for f in c["figures"].values()]
+        out += [_row(f) for f in c["figures"].values()]
         out.append("")
     return "\n".join(out)
 
@@ -83,17 +87,11 @@ def readme_table(results: dict) -> str:
             "|---|---|---|---|---|---|---|"]
     for c in results["cases"]:
         for f in c["figures"].values():
-            if not f.get("headline"):
-                continue
-            d = f.get("digits", 4)
-            unit = f" {f['unit']}" if f["unit"] else ""
-            ref = fmt(f["reference"], d)
-            if f.get("reference_note"):
-                ref = (ref + f" ({f['reference_note']})") if f["reference"] is not None \
-                    else f["reference_note"]
-            rows.append("| " + " | ".join(x.replace("|", "\\|") for x in [
-                c["name"], f["label"], fmt(f["value"], d) + unit, fmt(f["paper"], d), ref,
-                f["target"] or "—", _met(f["met"])]) + " |")
+            if f.get("headline"):
+                cells = _cells(f)
+                if f["unit"]:
+                    cells[0] += f" {f['unit']}"
+                rows.append(_line([c["name"], f["label"]] + cells))
     return "\n".join([BEGIN, "",
                       f"Full tier, {_meta_line(meta, _total(results))}; every figure, its "
                       "tolerance and the rest of the cases in [VALIDATION.md](VALIDATION.md):", ""]
