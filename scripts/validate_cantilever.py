@@ -22,7 +22,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 # Table 1
 E, NU, SIGMA_ULT = 70e9, 0.33, 310e6
-R, L, H_NOMINAL, B = 0.0005, 0.201, 0.006196, 1.0
+R, L, B = 0.0005, 0.201, 1.0
+H_NOMINAL = 2 * R + 6 * math.sqrt(3.0) * R  # Table 1's h = 6.196 mm: 2r + 6 sqrt3 r = 6.196152 mm
 ROWS = 7
 # The paper's Table 2 prints its two columns swapped: the column labelled "DEM" (9.7533e-5 m
 # at 50 N) is Euler-Bernoulli with h = 6.196 mm, exactly proportional to the load as a formula

@@ -78,8 +78,8 @@ def still_tank_figures() -> List[Figure]:
             Figure(f"{k}.pressure_error_pct", f"{label}: largest |p − ρg(H − y)|, mean of the "
                    "last 0.2 s, at 5 depths", "% of ρgH",
                    lambda s, k=k: s["kernels"][k]["max_abs_pressure_error_pct"],
-                   Tolerance(abs=0.05, why="0.05 % of ρgH = 0.7 Pa at H = 0.14 m: far below the "
-                             "acoustic noise the 0.2 s mean removes, above round-off"),
+                   Tolerance(abs=0.05, why="percentage points; 0.7 Pa at H = 0.14 m, far below the "
+                             "acoustic noise the 0.2 s mean removes"),
                    reference=0.0, reference_note="hydrostatic ρg(H − y)",
                    target=Target("<=", 2.0), headline=True),
             Figure(f"{k}.displacement_below_surface_dp", f"{label}: largest displacement of a "
@@ -91,7 +91,7 @@ def still_tank_figures() -> List[Figure]:
                    target=Target("<", 1.0)),
             Figure(f"{k}.density_fluctuation", f"{label}: largest |ρ − ρ0|/ρ0", "",
                    lambda s, k=k: s["kernels"][k]["max_density_fluctuation"],
-                   Tolerance(rel=0.02, why="the start's acoustic transient sets it; 2 % of it")),
+                   Tolerance(rel=0.02, why="the start's acoustic transient sets it")),
         ]
     return out
 
@@ -115,8 +115,8 @@ DAM_VARIANTS = [("dam_break_dp006", "Δp 6 mm"), ("dam_break_dp004", "Δp 4 mm")
 def front_figures(prefix: str, label: str, get_z: Callable[[dict], list]) -> List[Figure]:
     return [Figure(f"{prefix}front_Z_T{T}", f"{label}surge front Z = x/L at T = {T}", "",
                    lambda s, i=i: get_z(s)[i],
-                   Tolerance(rel=0.005, why="0.5 %: a tenth of the 5 % target; the front is "
-                             "sampled every 2 ms (ΔZ ≈ 0.03 at T = 3)"),
+                   Tolerance(rel=0.005, why="a tenth of the 5 % target; the front is sampled "
+                             "every 2 ms (ΔZ ≈ 0.03 at T = 3)"),
                    reference=KO_Z[i], reference_note="Koshizuka & Oka 1996",
                    target=Target("within", 0.05, ref=KO_Z[i], relative=True),
                    headline=not prefix)
@@ -128,7 +128,7 @@ def dam_break(tier: str) -> Case:
     figs = front_figures("", "Δp 5 mm, h = 1.25 Δp: ", lambda s: s["front_Z"])
     figs.append(Figure("density_fluctuation", "Δp 5 mm: largest |ρ − ρ0|/ρ0", "",
                        lambda s: s["max_density_fluctuation"],
-                       Tolerance(rel=0.05, why="the impact on the far wall sets it; 5 %")))
+                       Tolerance(rel=0.05, why="the impact on the far wall sets it")))
     outputs = ["dam_break/fluid.h5"]
     if full:
         for config, label in DAM_VARIANTS:
@@ -146,7 +146,8 @@ def dam_break(tier: str) -> Case:
 
 # ---- cantilever (paper §2.3, Tables 2–3) -----------------------------------------------------
 
-E, SIGMA_ULT, L, H_NOM = 70e9, 310e6, 0.201, 0.006196
+E, SIGMA_ULT, L = 70e9, 310e6, 0.201
+H_NOM = 2 * 0.0005 + 6 * 3 ** 0.5 * 0.0005  # Table 1's h = 2r + 6√3 r = 6.196152 mm
 PAPER_DEM = {50: 1.002417e-4, 500: 1.00247e-3, 5000: 1.002286e-2}
 PAPER_ERROR_PCT = {50: 2.78, 500: 2.78, 5000: 2.76}  # Table 2's error column
 
@@ -183,8 +184,8 @@ def cantilever(tier: str) -> Case:
         figs += [
             Figure("failure_load_N", "failure load (first bond break), tip at 0.02 m/s", "N",
                    lambda s: s["failure_load_N"],
-                   Tolerance(rel=1e-3, why="0.1 %: the tip moves 0.02 m/s, so a break one step "
-                             "earlier or later changes the load by far less"),
+                   Tolerance(rel=1e-3, why="the tip moves 0.02 m/s: a break one step earlier or "
+                             "later changes the load by far less"),
                    paper=10322.1, paper_note="Table 3", reference=SIGMA_ULT * (H_NOM ** 2 / 6) / L,
                    reference_note="σ_ult Z / L (Eqs. 32–33)",
                    target=Target("within", 0.05, ref=SIGMA_ULT * (H_NOM ** 2 / 6) / L,
@@ -217,7 +218,7 @@ def elastic_gate(tier: str, config: str = "elastic_gate", end_time: Optional[flo
     figs = [
         Figure("rms_x_mm", "free-end x: RMS error against the experiment" +
                (f", 0–{end_time} s" if quick else ", 0–0.36 s"), "mm", lambda s: s["rms_x_mm"],
-               Tolerance(abs=0.05, why="0.05 mm: a tenth of the digitisation's ±0.5 mm"),
+               Tolerance(abs=0.05, why="a tenth of the digitisation's ±0.5 mm"),
                reference=None if quick else 3.33,
                reference_note="" if quick else "Antoci et al.'s SPH, computed the same way",
                target=None if quick else Target("<=", 8.0), headline=True),
@@ -284,7 +285,7 @@ def breaking_gate(tier: str) -> Case:
                exact("a label")),
         Figure("broken_bonds", f"broken bonds at the end ({'0.1' if quick else '0.3'} s)", "",
                lambda s: s["broken_bonds_final"],
-               Tolerance(rel=0.15, why="cracks grow chaotically after the first break; 15 %")),
+               Tolerance(rel=0.15, why="cracks grow chaotically after the first break")),
         Figure("solid_wall_crossings", "DEM particles that crossed a wall", "",
                lambda s: max(s["solid_outside_walls_series_max"], s["solid_crossed_frames"]),
                exact("a count"), target=Target("==", 0), headline=True),

@@ -63,17 +63,22 @@ def validation_md(results: dict) -> str:
            "Targets are what the case must reach; tolerances (validation/baseline.json) are how "
            "far a figure may move from its baseline before `validate_all.sh` fails naming it.",
            ""]
-    met = sum(1 for c in results["cases"] for f in c["figures"].values() if f["met"] is True)
-    missed = [(c, k) for c in results["cases"] for k, f in c["figures"].items()
-              if f["met"] is False]
-    out += [f"Targets met: {met}; missed: {len(missed)}" +
-            (" (" + ", ".join(f"{c['name']} {k}" for c, k in missed) + ")" if missed else "")
-            + ".", ""]
+    out += ["| case | wall s | targets met | targets missed | determinism | baseline |",
+            "|---|---|---|---|---|---|"]
+    for c in results["cases"]:
+        figs = c["figures"].values()
+        missed = [k for k, f in c["figures"].items() if f["met"] is False]
+        out.append(_line([c["name"], f"{c['wall_s']:.0f}",
+                          sum(1 for f in figs if f["met"] is True),
+                          f"{len(missed)}" + (f" ({', '.join(missed)})" if missed else ""),
+                          c["determinism"], c["baseline"] if c["status"] == "ok"
+                          else c["status"]]))
+    out.append("")
     for c in results["cases"]:
         out += [f"## {c['title']}", "",
-                f"Compared with {c['compared_with']}. Wall time {c['wall_s']:.0f} s; "
-                f"status {c['status']}; determinism: {c['determinism']}; baseline: "
-                f"{c['baseline']}.", "",
+                f"Against {c['compared_with']}. Wall time {c['wall_s']:.0f} s; status "
+                f"{c['status']}; determinism: {c['determinism']}; baseline: {c['baseline']}.",
+                "",
                 "| figure | unit | ours | paper | reference | target | met | tolerance |",
                 "|---|---|---|---|---|---|---|---|"]
         out += [_row(f) for f in c["figures"].values()]
