@@ -360,14 +360,18 @@ void NeighbourList::bin(const ParticleSet& ps, double radius) {
 #pragma omp barrier
 }
 
-void NeighbourList::buildLists() {
+bool NeighbourList::usesAvx2() const {
 #if defined(SPHDEM_LIST_AVX2)
   static const bool avx2 = haveAvx2();
+  return avx2 && allowAvx2_;
 #else
-  const bool avx2 = false;
+  return false;
 #endif
+}
+
+void NeighbourList::buildLists() {
   const Inputs in{xs_.data(), ys_.data(), sorted_.data(), rank_.data(), fluidS_.data(),
-                  kind_, n_, r2max_, wallLists_, avx2};
+                  kind_, n_, r2max_, wallLists_, usesAvx2()};
   // Range r on thread r of a full team (schedule(static, 1)): the pair loops take the same
   // ranges (FluidSolver::forListRanges), so each thread reads the lists it wrote.
 #pragma omp for schedule(static, 1) nowait

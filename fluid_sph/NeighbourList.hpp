@@ -2,8 +2,11 @@
 // Verlet-free neighbour lists rebuilt every step from the cell list (cells of side 2h, the 3×3
 // block around each particle, r² < (2h)² test). Fluid particles list every neighbour; wall and
 // structure particles list only their fluid neighbours (for the wall pressure and the reaction
-// forces), and none at all when `wallLists` is false. The order of a particle's neighbours is
-// cell order, then index, for any thread count, so every sum over them is deterministic.
+// forces); wall (Kind::Boundary) particles list none at all when `wallLists` is false, while
+// structure particles always list theirs (the reaction forces need them). The order of a
+// particle's neighbours is cell order, then index, for any thread count, so every sum over
+// them is deterministic. tests/unit/fluid/NeighbourListTest.cpp holds both list tests (AVX2 and
+// scalar) to a brute-force search.
 //
 // Layout (for speed; see fluid_sph/README.md, Performance): the candidate test streams over
 // copies of the positions in cell order (contiguous, branch-free), and the lists are packed
@@ -61,6 +64,14 @@ class NeighbourList {
   /// Bytes held by the lists and their build buffers (capacities).
   std::size_t memoryBytes() const;
 
+  /// For tests: false makes the next builds take the scalar candidate test (listRun) even where
+  /// the AVX2 one (listParticleAvx2) is available, so that both can be checked; both give the
+  /// same lists. Default true.
+  void allowAvx2(bool allowed) { allowAvx2_ = allowed; }
+  /// Whether the builds take the AVX2 candidate test: compiled in (SPHDEM_FLUID_CLONES or an
+  /// AVX2 target), the CPU has AVX2, and allowAvx2() was not switched off.
+  bool usesAvx2() const;
+
  private:
   struct Inputs {
     const double *x, *y;                        // positions in cell order
@@ -116,6 +127,7 @@ class NeighbourList {
   long long pairs_ = 0;
   long long listed_ = 0;
   int maxCount_ = 0;
+  bool allowAvx2_ = true;
 };
 
 }  // namespace sphdem::fluid
