@@ -207,8 +207,8 @@ void FluidSolver::step(double dt) {
   const std::size_t n = ps_.size();
   const bool sortStep = params_.sortInterval > 0 && steps_ % params_.sortInterval == 0;
   const auto& bounds = list_.threadBounds();
-  if (params_.density == "continuity" && !sortStep && pack_.size() == n && !bounds.empty() &&
-      bounds.back() == n) {
+  if (allowFusedStep_ && params_.density == "continuity" && !sortStep && pack_.size() == n &&
+      !bounds.empty() && bounds.back() == n) {
     // The same passes in one parallel region (none on one thread), with barriers only where a
     // pass reads what another thread wrote. Profile (20k, 2 threads, passive waits): the step
     // had 7 regions and 16 fork/join/barrier points, each a futex round trip (~33 futex calls
@@ -235,6 +235,7 @@ void FluidSolver::step(double dt) {
     });
     list_.finish();
     reduceForceMax();
+    ++fusedSteps_;
   } else {
     kickAndPack(0.5 * dt);     // v^{n+1/2} = v^n + dt/2 a^n (leapfrog)
     densityRateAndDrift(dt);   // Dρ/Dt (Eq. 41), XSPH (Eq. 53) at x^n, v^{n+1/2}; then

@@ -114,6 +114,13 @@ class FluidSolver {
   std::array<double, 2> totalMomentum() const;
   /// Throws NumericalError if a fluid value is not finite or a particle left the domain.
   void checkState() const;
+  /// For tests: false makes every step take the per-pass path (a parallel region per pass),
+  /// which re-sort steps and Shepard density take anyway; true (the default) lets the other
+  /// steps run their passes in one region. Both give the same bits
+  /// (tests/unit/fluid/StepPathTest.cpp).
+  void allowFusedStep(bool allowed) { allowFusedStep_ = allowed; }
+  /// Steps this solver ran through the one-region path (so a test can see which path ran).
+  long long fusedSteps() const { return fusedSteps_; }
 
   // ---- checkpoint (FluidCheckpoint.cpp) ----------------------------------------------------
   /// Every member a later step reads that an earlier one wrote, so a solver built from the same
@@ -192,6 +199,8 @@ class FluidSolver {
   double maxSpeed_ = 0;
   std::array<double, 4> domain_{};  // xmin, xmax, ymin, ymax
   bool dirty_ = false;
+  bool allowFusedStep_ = true;
+  long long fusedSteps_ = 0;
   // Structure particles: internal ids are structureBaseId_ + k; index_[k] is their position in
   // the arrays (refreshed after each sort); forces are summed with weight dt.
   std::vector<std::int64_t> structureExtIds_;
