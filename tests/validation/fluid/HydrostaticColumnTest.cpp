@@ -7,10 +7,10 @@
 // Not run: the cubic spline with extrapolated walls. With its automatic wall mass (0.30 ρ0 Δp²)
 // the column sinks through the bed: at this resolution the bottom row is below y = 0 at
 // t = 0.14 s, at Δp = 5 mm the whole column has left the tank by 0.2 s; with a wall mass of
-// 0.6 ρ0 Δp² it holds. Likely cause: a first-row particle's nearest wall particles are
-// 0.79 Δp = 0.63 h away, inside q < 2/3 where the cubic spline's |dW/dr| falls as particles
-// come closer (Wendland's peak is at q = 1/2), so the wall's push weakens as the row sinks. A
-// model limit to fix (the wall mass or layout), not a test to loosen.
+// 0.6 ρ0 Δp² it stays in the tank (moving at up to 0.3 m/s). Likely cause: a first-row particle's
+// nearest wall particles are 0.79 Δp = 0.63 h away, inside q < 2/3 where the cubic spline's |dW/dr|
+// falls as particles come closer (Wendland's peak is at q = 1/2), so the wall's push weakens as the
+// row sinks. A model limit to fix (the wall mass or layout), not a test to loosen.
 #include <gtest/gtest.h>
 
 #include <cmath>
