@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fluid_sph/FluidSolver.hpp"
@@ -104,23 +105,28 @@ inline CaseRecord runCoupledCase(const CaseVariant& v, int threads, int windows 
   return rec;
 }
 
-/// The variants PortableBuildTest compares across builds: both kernels, both density methods,
-/// both wall pressures, both step paths.
-inline std::vector<CaseVariant> buildComparisonVariants() {
-  std::vector<CaseVariant> vs;
+/// The runs PortableBuildTest compares across builds: both kernels, both density methods, both
+/// wall pressures, both step paths on one thread, and two of them on two threads too (a team of
+/// two takes the same code; ThreadCountTest compares the thread counts themselves).
+inline std::vector<std::pair<CaseVariant, int>> buildComparisonRuns() {
+  std::vector<std::pair<CaseVariant, int>> runs;
   for (const char* kernel : {"wendland", "cubic_spline"})
     for (const char* wall : {"fixed", "extrapolated"}) {
       CaseVariant v;
       v.kernel = kernel;
       v.boundaryPressure = wall;
-      vs.push_back(v);
+      runs.emplace_back(v, 1);
       v.density = "shepard";
-      vs.push_back(v);
+      runs.emplace_back(v, 1);
     }
   CaseVariant perPass;
   perPass.fusedStep = false;
-  vs.push_back(perPass);
-  return vs;
+  runs.emplace_back(perPass, 1);
+  CaseVariant extrapolated;
+  extrapolated.boundaryPressure = "extrapolated";
+  runs.emplace_back(extrapolated, 2);
+  runs.emplace_back(perPass, 2);
+  return runs;
 }
 
 /// FNV-1a over the bits of the record's state and forces.

@@ -35,8 +35,8 @@ std::vector<std::string> linesOf(const std::string& command) {
 
 TEST(PortableBuild, GivesTheBitsOfTheDefaultBuild) {
   std::vector<std::string> here;
-  for (const CaseVariant& v : buildComparisonVariants())
-    for (int threads : {1, 2}) here.push_back(hashLine(v, threads, runCoupledCase(v, threads)));
+  for (const auto& [v, threads] : buildComparisonRuns())
+    here.push_back(hashLine(v, threads, runCoupledCase(v, threads)));
   const std::vector<std::string> portable = linesOf(SPHDEM_PORTABLE_CASE_HASH);
   ASSERT_EQ(portable.size(), here.size()) << SPHDEM_PORTABLE_CASE_HASH;
   for (std::size_t k = 0; k < here.size(); ++k)
