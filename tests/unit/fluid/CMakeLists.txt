@@ -14,4 +14,9 @@ target_link_libraries(fluid_case_hash_portable PRIVATE fluid_sph_portable_core)
 add_dependencies(test_fluid fluid_case_hash_portable)
 target_compile_definitions(test_fluid PRIVATE
   SPHDEM_PORTABLE_CASE_HASH="$<TARGET_FILE:fluid_case_hash_portable>")
-gtest_discover_tests(test_fluid WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# A short spin before an OpenMP thread sleeps (as scripts/bench.sh sets): the 2-thread cases
+# run tiny steps, and with GCC's default spin (300 000 rounds) their waiting threads burnt a
+# core whenever the machine was shared (test_fluid took 14 s instead of 1.5 s at load 3).
+# The bits do not depend on it.
+gtest_discover_tests(test_fluid WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+                     PROPERTIES ENVIRONMENT "GOMP_SPINCOUNT=3000")
