@@ -179,8 +179,9 @@ def main(argv=None) -> int:
     print_table(results)
     complete = not failed and not a.case and not a.set
     if a.update_baseline:
-        if failed:
-            print("validate_all: baseline NOT updated: a run failed")
+        if failed or nondet:
+            print("validate_all: baseline NOT updated: " +
+                  ("a run failed" if failed else "the runs were not repeatable"))
         else:
             baseline["about"] = ("Figures of each validation case and how far each may move; "
                                  "written by scripts/validate_all.sh --update-baseline. Change "
