@@ -21,6 +21,7 @@ that has it (or in CONFIG.toml only): such a run never updates the baseline or t
 Exit: 0 all identical and within tolerance, 1 regression or non-determinism, 2 a run failed.
 """
 import argparse
+import fcntl
 import json
 import os
 import shutil
@@ -95,6 +96,24 @@ def check_docs() -> int:
     return 1 if bad else 0
 
 
+def hold_lock(path: str, what: str):
+    """An exclusive lock on `path` for the life of the process, or exit 2 naming the holder."""
+    f = open(path, "a+")
+    try:
+        fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        f.seek(0)
+        holder = f.read().strip() or "another process"
+        print(f"validate_all: another validate_all is running {what} ({holder}); wait for it "
+              "to finish, or give this run its own --out", file=sys.stderr)
+        sys.exit(2)
+    f.seek(0)
+    f.truncate()
+    f.write(f"pid {os.getpid()}, started {time.strftime('%H:%M:%S')}\n")
+    f.flush()
+    return f
+
+
 def main(argv=None) -> int:
     a = parse_args(argv if argv is not None else sys.argv[1:])
     if a.check_docs:
@@ -110,6 +129,13 @@ def main(argv=None) -> int:
     chosen = case_list.cases(a.tier, a.case)
     out = os.path.abspath(a.out or os.path.join(ROOT, "runs", "validation", a.tier))
     os.makedirs(out, exist_ok=True)
+    # Two runs into one directory would delete and overwrite each other's runs; two runs that
+    # both write the baseline or the documents would mix them. Each lock lasts the process.
+    held = [hold_lock(os.path.join(out, ".validate_all.lock"), f"into {out}")]
+    if a.update_baseline or (a.tier == "full" and not a.case and not a.set):
+        os.makedirs(os.path.join(ROOT, "runs"), exist_ok=True)
+        held.append(hold_lock(os.path.join(ROOT, "runs", ".validate_all_baseline.lock"),
+                              "that writes the baseline or the documents"))
     overrides = harness.parse_overrides(a.set)
     config_root = os.path.join(out, "_configs")
     for c in chosen:

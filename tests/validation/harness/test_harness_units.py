@@ -109,6 +109,19 @@ class TomlEditTest(unittest.TestCase):
                                     harness.parse_overrides(["solid.no_such=1"]))
 
 
+class LockTest(unittest.TestCase):
+    def test_a_second_run_into_the_same_directory_is_refused(self):
+        import validate_all
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, ".validate_all.lock")
+            first = validate_all.hold_lock(path, "into d")
+            with self.assertRaises(SystemExit) as e:
+                validate_all.hold_lock(path, "into d")
+            self.assertEqual(e.exception.code, 2)
+            first.close()  # the first run ended: the next one may start
+            validate_all.hold_lock(path, "into d").close()
+
+
 class RegressionMessageTest(unittest.TestCase):
     def setUp(self):
         self.case = cases.Case(
