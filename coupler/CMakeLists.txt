@@ -26,6 +26,9 @@ target_include_directories(coupler_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/hub)
 target_link_libraries(coupler_lib PUBLIC sphdem_participant sphdem_common
                       PRIVATE cppzmq ${HDF5_C_LIBRARIES})
 
+# sphdem_acceleration: the implicit schemes' accelerations (hub/acceleration/CMakeLists.txt).
+add_subdirectory(hub/acceleration)
+
 add_executable(coupler main.cpp)
 target_link_libraries(coupler PRIVATE coupler_lib CLI11::CLI11)
 

@@ -1,0 +1,329 @@
+// The accelerations of the implicit coupling schemes (coupler/hub/acceleration) on fixed-point
+// problems whose answers are known: linear maps with chosen spectra, where the rate of
+// constant relaxation and IQN-ILS's n + 1 updates are theorems, and the added-mass model
+// problem of Causin, Gerbeau & Nobile, where plain iteration provably diverges. Then the filter,
+// a change of interface length, the contract of the interface, the convergence measure and
+// the registry's messages.
+//
+// Counts below are H evaluations per window, the converged one included (what the hub calls
+// coupling iterations); k updates mean k + 1 evaluations.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <numeric>
+
+#include "FixedPointProblems.hpp"
+#include "acceleration/ConstantRelaxation.hpp"
+#include "common/Error.hpp"
+
+namespace sphdem::coupling::acceleration::testing {
+namespace {
+
+using Vec = std::vector<double>;
+
+/// The relative limit every convergence test below uses. Round-off in r = H(x) - x is about
+/// 1e-16 |x~| times the map's norm (<= 10 here), so 1e-10 is six orders above it and far
+/// below any rate the tests compare.
+constexpr double kTolerance = 1e-10;
+
+ConvergenceMeasure relativeLimit(const BlockLayout& layout) {
+  std::vector<BlockLimit> limits;
+  for (const auto& b : layout.blocks()) limits.push_back({b.name, 0.0, kTolerance});
+  return ConvergenceMeasure(limits);
+}
+
+/// |r_k| for k = 0 ... count-1 of `count` evaluations, no convergence test.
+Vec residualHistory(Acceleration& acc, const BlockLayout& layout, const Map& h, Vec x, int count) {
+  Vec out(x.size()), next(x.size()), norms;
+  acc.beginWindow(layout);
+  for (int k = 0; k < count; ++k) {
+    h(x, out);
+    double rr = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) rr += (out[i] - x[i]) * (out[i] - x[i]);
+    norms.push_back(std::sqrt(rr));
+    if (k + 1 == count) break;
+    acc.update(x, out, next);
+    x.swap(next);
+  }
+  acc.endWindow(x, out);
+  return norms;
+}
+
+// The two spectra of the linear-map tests (n = 10, evenly spread eigenvalues):
+// contracting, plain iteration converges at max|lambda| = 0.8;
+const std::vector<double> kContracting = spread(-0.5, 0.8, 10);
+// expanding, max|lambda| = 1.6: plain iteration diverges.
+const std::vector<double> kExpanding = spread(-1.6, 0.6, 10);
+
+/// The rate of constant relaxation on a symmetric linear map: max |1 + w (lambda - 1)|.
+double relaxationRate(const std::vector<double>& lambda, double w) {
+  double rate = 0;
+  for (double l : lambda) rate = std::max(rate, std::abs(1 + w * (l - 1)));
+  return rate;
+}
+
+// ---- Linear maps: constant relaxation -------------------------------------------------------
+
+/// The ratio |r_{k+1}|/|r_k| at the first k where |r_k| < 1e-6 |r_0| (or the last k).
+/// There the dominant mode has taken over (the tests' next modes fall by <= 0.92 per step:
+/// (0.92)^(2 * 131) ~ 3e-10 at the latest k) while round-off in r, ~1e-15 |x|, is still
+/// 1e-9 of |r|: the ratio is the rate to ~1e-9.
+double asymptoticRatio(const Vec& norms) {
+  std::size_t k = 0;
+  while (k + 2 < norms.size() && norms[k] >= 1e-6 * norms[0]) ++k;
+  return norms[k + 1] / norms[k];
+}
+
+/// |r_{k+1}| <= rate |r_k| at every step, up to the round-off of computing r (1e-13 |x*|, a
+/// hundred times the ~n 1e-16 |A| |x| of evaluating H(x) - x).
+void expectBoundedSteps(const Vec& norms, double rate, double roundOff) {
+  for (std::size_t k = 1; k < norms.size(); ++k)
+    ASSERT_LE(norms[k], rate * norms[k - 1] + roundOff) << "step " << k;
+}
+
+TEST(AccelerationLinearMap, ConstantRelaxationConvergesAtTheTheoreticalRate) {
+  // r_{k+1} = (I + w (A - I)) r_k with A symmetric, so |r_{k+1}| <= rate |r_k| at every step
+  // (the 2-norm of a symmetric matrix is its spectral radius) and the ratio tends to the rate
+  // (asymptoticRatio: to ~1e-9; tolerance 1e-6 relative).
+  const LinearMap map(kContracting, 1);
+  const auto layout = BlockLayout::single("x", 10);
+  const double roundOff = 1e-13 * map.fixedPoint().norm();
+  for (double w : {1.0, 0.8, 0.5}) {
+    ConstantRelaxation acc({.relaxation = w});
+    const double rate = relaxationRate(kContracting, w);  // 0.8, 0.84, 0.9
+    const Vec norms = residualHistory(acc, layout, map.map(), Vec(10, 0.0), 200);
+    expectBoundedSteps(norms, rate, roundOff);
+    EXPECT_NEAR(asymptoticRatio(norms), rate, 1e-6 * rate) << "w " << w;
+  }
+}
+
+TEST(AccelerationLinearMap, PlainIterationDivergesOnAnExpandingMapAndRelaxationCuresIt) {
+  // lambda in [-1.6, 0.6]: plain iteration (w = 1) multiplies the residual by 1.6 per step in
+  // the limit (next mode 1.36/1.6 = 0.85; 0.85^120 ~ 4e-9 after 60 steps, and the residual
+  // grows away from round-off: tolerance 1e-6); w = 0.5 maps the spectrum to [-0.3, 0.8]:
+  // convergence at 0.8 (next mode 0.68/0.8).
+  const LinearMap map(kExpanding, 2);
+  const auto layout = BlockLayout::single("x", 10);
+  ConstantRelaxation plain({.relaxation = 1.0});
+  const Vec grows = residualHistory(plain, layout, map.map(), Vec(10, 0.0), 61);
+  EXPECT_NEAR(grows[60] / grows[59], 1.6, 1.6e-6);
+  EXPECT_GT(grows[60], 1e10 * grows[0]);  // 1.6^60 = 1.8e12, less the start-up transient
+
+  ConstantRelaxation relaxed({.relaxation = 0.5});
+  EXPECT_DOUBLE_EQ(relaxationRate(kExpanding, 0.5), 0.8);
+  const Vec shrinks = residualHistory(relaxed, layout, map.map(), Vec(10, 0.0), 200);
+  expectBoundedSteps(shrinks, 0.8, 1e-13 * map.fixedPoint().norm());
+  EXPECT_NEAR(asymptoticRatio(shrinks), 0.8, 0.8e-6);
+}
+
+// ---- The added-mass problem -----------------------------------------------------------------
+
+BlockLayout serialLayout(const AddedMassChain& c) {
+  return BlockLayout::single("displacement", static_cast<std::size_t>(c.nodes));
+}
+BlockLayout parallelLayout(const AddedMassChain& c) {
+  const auto n = static_cast<std::size_t>(c.nodes);
+  return BlockLayout({{"displacement", n}, {"force", n}});
+}
+AddedMassChain chain(double massRatio) {
+  AddedMassChain c;
+  c.addedMass = massRatio * c.structureMass;
+  c.setUp();
+  return c;
+}
+
+TEST(AccelerationAddedMass, PlainIterationDivergesAtTheAddedMassRatio) {
+  // Serial map d -> S(F(d)): the residual grows by |lambda_1| = (m_a/m_s)/(1 + kappa_1) per
+  // iteration in the limit (1.976 for m_a/m_s = 2, 9.881 for 10; the next mode's ratio is
+  // 0.48, so after 30 iterations the ratio is |lambda_1| to 0.48^60 ~ 1e-19: tolerance 1e-9
+  // relative, round-off). Parallel map [d, f] -> [S(f), F(d)]: its square is the serial map,
+  // so each block's residual grows by |lambda_1| every two iterations (from the predictor
+  // start the blocks alternate: one of them has r = 0 at every other evaluation).
+  for (double ratio : {2.0, 10.0}) {
+    const auto c = chain(ratio);
+    const double lambda1 = c.serialEigenvalue(1);
+    EXPECT_GT(lambda1, 1.0);
+    ConstantRelaxation plain({.relaxation = 1.0});
+    const Vec serial =
+        residualHistory(plain, serialLayout(c), c.serialMap(c.dt), toStd(c.predicted()), 31);
+    EXPECT_NEAR(serial[30] / serial[29], lambda1, 1e-9 * lambda1) << "m_a/m_s " << ratio;
+    for (std::size_t k = 1; k < serial.size(); ++k) ASSERT_GT(serial[k], serial[k - 1]);
+
+    const auto layout = parallelLayout(c);
+    const auto run = runWindow(plain, layout, c.parallelMap(c.dt), Vec(layout.size(), 0.0),
+                               relativeLimit(layout), 41);
+    ASSERT_FALSE(run.converged);
+    const auto force = [&](int k) { return run.reports[std::size_t(k)].blocks[1].residualNorm; };
+    EXPECT_NEAR(force(40) / force(38), lambda1, 1e-6 * lambda1) << "m_a/m_s " << ratio;
+    EXPECT_GT(force(40), 1e5 * force(0));
+  }
+}
+
+// ---- The contract of Acceleration -----------------------------------------------------------
+
+std::vector<std::unique_ptr<Acceleration>> oneOfEach() {
+  std::vector<std::unique_ptr<Acceleration>> all;
+  all.push_back(std::make_unique<ConstantRelaxation>(ConstantRelaxation::Params{}));
+  return all;
+}
+
+template <class E>
+std::string messageOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const E& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no exception of the expected type";
+  return {};
+}
+
+TEST(AccelerationContract, MisuseIsAnErrorThatSaysWhat) {
+  const BlockLayout layout({{"displacement", 4}, {"force", 6}});
+  for (auto& acc : oneOfEach()) {
+    Vec x(10, 0.0), out(10, 1.0), next(10);
+    EXPECT_NE(messageOf<std::logic_error>([&] {
+                acc->update(x, out, next);
+              }).find("update() outside a window"),
+              std::string::npos);
+    acc->beginWindow(layout);
+    Vec shortOut(9, 1.0);
+    EXPECT_NE(messageOf<std::invalid_argument>([&] {
+                acc->update(x, shortOut, next);
+              }).find("output has 9 values, the window's layout 10"),
+              std::string::npos);
+    out[4 + 3] = std::numeric_limits<double>::quiet_NaN();
+    const auto nan = messageOf<NumericalError>([&] { acc->update(x, out, next); });
+    EXPECT_NE(nan.find("output block \"force\" value 3 is"), std::string::npos) << nan;
+    out[7] = 1.0;
+    acc->update(x, out, next);
+    acc->endWindow(x, out);
+    EXPECT_NE(messageOf<std::logic_error>([&] {
+                acc->endWindow(x, out);
+              }).find("endWindow() outside a window"),
+              std::string::npos);
+  }
+}
+
+TEST(AccelerationContract, NextMayAliasInputOrOutputAndRunsRepeatBitwise) {
+  // The same sequence of evaluations through separate buffers, with next written over the
+  // input, and over the output: every method must give the same bits (and twice the same).
+  const LinearMap map(kExpanding, 13);
+  const auto layout = BlockLayout::single("x", 10);
+  const auto h = map.map();
+  enum class Alias { None, Input, Output };
+  auto iterate = [&](Acceleration& acc, Alias alias) {
+    Vec x(10, 0.0), out(10), next(10);
+    acc.beginWindow(layout);
+    for (int k = 0; k < 8; ++k) {
+      h(x, out);
+      if (alias == Alias::None) {
+        acc.update(x, out, next);
+        x = next;
+      } else if (alias == Alias::Input) {
+        acc.update(x, out, x);
+      } else {
+        acc.update(x, out, out);
+        x = out;
+      }
+    }
+    acc.endWindow(x, out);
+    return x;
+  };
+  for (std::size_t m = 0; m < oneOfEach().size(); ++m) {
+    auto fresh = [&] { return std::move(oneOfEach()[m]); };
+    const auto reference = iterate(*fresh(), Alias::None);
+    EXPECT_EQ(iterate(*fresh(), Alias::None), reference) << fresh()->name();
+    EXPECT_EQ(iterate(*fresh(), Alias::Input), reference) << fresh()->name();
+    EXPECT_EQ(iterate(*fresh(), Alias::Output), reference) << fresh()->name();
+  }
+}
+
+TEST(AccelerationContract, BlockLayoutRefusesUnnamedOrRepeatedBlocks) {
+  EXPECT_NE(messageOf<std::invalid_argument>([] {
+              BlockLayout({{"force", 2}, {"force", 3}});
+            }).find("\"force\" appears twice"),
+            std::string::npos);
+  EXPECT_NE(messageOf<std::invalid_argument>([] {
+              BlockLayout({{"", 2}});
+            }).find("no name"),
+            std::string::npos);
+  const BlockLayout layout({{"displacement", 2}, {"empty", 0}, {"force", 3}});
+  EXPECT_EQ(layout.size(), 5u);
+  EXPECT_EQ(layout.offset(2), 2u);
+  EXPECT_EQ(layout.find("force"), 2u);
+  EXPECT_FALSE(layout.find("pressure"));
+}
+
+// ---- The convergence measure ----------------------------------------------------------------
+
+TEST(AccelerationConvergence, ReportsEachBlocksNormsAndAppliesItsLimits) {
+  // displacement: r = (3e-4, 4e-4), |r| = 5e-4 = |x~| (x = 0); force: x = (10, 0),
+  // x~ = (10, 1): |r| = 1, |x~| = sqrt(101) = 10.05; pressure: no limit.
+  const BlockLayout layout({{"displacement", 2}, {"force", 2}, {"pressure", 1}});
+  const Vec x{0.0, 0.0, 10.0, 0.0, 5.0}, out{3e-4, 4e-4, 10.0, 1.0, 7.0};
+  auto report = [&](double forceRelative) {
+    return ConvergenceMeasure({{"displacement", 1e-3, 0.0}, {"force", 0.0, forceRelative}})
+        .measure(layout, x, out);
+  };
+  const auto tight = report(0.09);  // 1 > 0.09 * 10.05 = 0.904
+  ASSERT_EQ(tight.blocks.size(), 3u);
+  EXPECT_EQ(tight.blocks[0].block, "displacement");
+  EXPECT_NEAR(tight.blocks[0].residualNorm, 5e-4, 1e-19);
+  EXPECT_NEAR(tight.blocks[0].valueNorm, 5e-4, 1e-19);
+  EXPECT_TRUE(tight.blocks[0].converged);  // 5e-4 <= 1e-3, the absolute limit
+  EXPECT_DOUBLE_EQ(tight.blocks[1].residualNorm, 1.0);
+  EXPECT_DOUBLE_EQ(tight.blocks[1].valueNorm, std::sqrt(101.0));
+  EXPECT_FALSE(tight.blocks[1].converged);
+  EXPECT_FALSE(tight.blocks[2].measured);
+  EXPECT_DOUBLE_EQ(tight.blocks[2].residualNorm, 2.0);
+  EXPECT_FALSE(tight.converged);
+  const auto loose = report(0.1);  // 1 <= 0.1 * 10.05 = 1.005
+  EXPECT_TRUE(loose.blocks[1].converged);
+  EXPECT_TRUE(loose.converged);  // the unmeasured pressure does not take part
+}
+
+TEST(AccelerationConvergence, ADivergedIterationNeverConverges) {
+  // Values ~1e200: a plain sum of squares is inf, and inf <= 1e-3 * inf would pass; so would an
+  // inf value. NaN fails.
+  const auto layout = BlockLayout::single("x", 2);
+  const ConvergenceMeasure measure({{"x", 0.0, 1e-3}});
+  const auto huge = measure.measure(layout, Vec{1e200, 1e200}, Vec{2e200, 1e200});
+  EXPECT_DOUBLE_EQ(huge.blocks[0].residualNorm, 1e200);
+  EXPECT_FALSE(huge.converged);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(measure.measure(layout, Vec{1.0, 1.0}, Vec{inf, 1.0}).converged);
+  EXPECT_FALSE(measure.measure(layout, Vec{1.0, 1.0}, Vec{nan, 1.0}).converged);
+  EXPECT_FALSE(
+      ConvergenceMeasure({{"x", 1.0, 0.0}}).measure(layout, Vec{0, 0}, Vec{nan, 0}).converged);
+}
+
+TEST(AccelerationConvergence, BadLimitsAreErrorsNamingTheBlock) {
+  auto message = [](std::vector<BlockLimit> limits) {
+    return messageOf<ConfigError>([&] { ConvergenceMeasure m(std::move(limits)); });
+  };
+  EXPECT_NE(message({}).find("no block has a limit"), std::string::npos);
+  EXPECT_NE(message({{"force", 0, 1e-3}, {"force", 1, 0}}).find("\"force\" has two limits"),
+            std::string::npos);
+  EXPECT_NE(message({{"force", -1, 1e-3}}).find("block \"force\": absolute = -1 must be"),
+            std::string::npos);
+  EXPECT_NE(message({{"force", 0, std::nan("")}}).find("relative = nan"), std::string::npos);
+  EXPECT_NE(message({{"force", 0, 0}}).find("both 0, so it could never converge"),
+            std::string::npos);
+  const ConvergenceMeasure m({{"pressure", 0, 1e-3}});
+  const BlockLayout layout({{"displacement", 1}, {"force", 1}});
+  EXPECT_NE(messageOf<ConfigError>([&] {
+              m.measure(layout, Vec{0, 0}, Vec{0, 0});
+            })
+                .find("names block \"pressure\", which the interface does not have; its blocks: "
+                      "\"displacement\", \"force\""),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace sphdem::coupling::acceleration::testing
