@@ -3,7 +3,9 @@
 # the block-wise convergence measure. The hub owns them; included as "acceleration/...".
 add_library(sphdem_acceleration STATIC
   Acceleration.cpp
+  Aitken_Kuttler2008.cpp
   BlockLayout.cpp
+  BlockScaling.cpp
   ConstantRelaxation.cpp
   ConvergenceMeasure.cpp
   ParameterCheck.cpp)

@@ -17,6 +17,7 @@
 #include <numeric>
 
 #include "FixedPointProblems.hpp"
+#include "acceleration/Aitken_Kuttler2008.hpp"
 #include "acceleration/ConstantRelaxation.hpp"
 #include "common/Error.hpp"
 
@@ -51,6 +52,10 @@ Vec residualHistory(Acceleration& acc, const BlockLayout& layout, const Map& h, 
   }
   acc.endWindow(x, out);
   return norms;
+}
+
+double relativeError(const Vec& x, const Eigen::VectorXd& exact) {
+  return (Eigen::Map<const Eigen::VectorXd>(x.data(), exact.size()) - exact).norm() / exact.norm();
 }
 
 // The two spectra of the linear-map tests (n = 10, evenly spread eigenvalues):
@@ -120,6 +125,88 @@ TEST(AccelerationLinearMap, PlainIterationDivergesOnAnExpandingMapAndRelaxationC
   EXPECT_NEAR(asymptoticRatio(shrinks), 0.8, 0.8e-6);
 }
 
+// ---- Linear maps: Aitken --------------------------------------------------------------------
+
+TEST(AccelerationLinearMap, AitkenConvergesFasterThanItsInitialRelaxation) {
+  // Aitken's omega has no closed-form rate on a vector problem; measured: 59 evaluations on the
+  // contracting map, 35 on the expanding one, against 197 and 97 for constant relaxation with
+  // Aitken's omega_0 = 0.5. The limits (2x measured) catch an omega that stops adapting.
+  // The fixed point is checked too: e = (I - A)^{-1} r and |(I - A)^{-1}| = 1/min|1 - lambda|
+  // = 5, so |x~ - x*| <= |A| 5 kTolerance |x~| ~ 1e-9 |x*|; 1e-8 leaves room.
+  struct Case {
+    const std::vector<double>* lambda;
+    int limit;
+  };
+  for (const Case& c : {Case{&kContracting, 120}, Case{&kExpanding, 70}}) {
+    const LinearMap map(*c.lambda, 3);
+    const auto layout = BlockLayout::single("x", 10);
+    Aitken_Kuttler2008 aitken({.relaxation = 0.5});
+    ConstantRelaxation constant({.relaxation = 0.5});
+    const auto a = runWindow(aitken, layout, map.map(), Vec(10, 0.0), relativeLimit(layout), 500);
+    const auto k = runWindow(constant, layout, map.map(), Vec(10, 0.0), relativeLimit(layout), 500);
+    ASSERT_TRUE(a.converged);
+    ASSERT_TRUE(k.converged);
+    EXPECT_LE(a.evaluations, c.limit);
+    EXPECT_LT(2 * a.evaluations, k.evaluations);
+    EXPECT_LT(relativeError(a.output, map.fixedPoint()), 1e-8);
+  }
+}
+
+TEST(AccelerationLinearMap, AitkenClampsItsOmegaAndKeepsItWhenTheSecantIsEmpty) {
+  // Hand-made residuals (input 0, so r = output), omega_0 = 0.5, scaling off:
+  //   r_1 = (1 - 1e-6) r_0: omega_1 = -0.5 (r_0 . dr)/|dr|^2 = 5e5 -> max_relaxation 2;
+  //   r_1 = r_0 + 1e6 e2 (dr orthogonal to r_0): omega_1 = 0 -> +min_relaxation 1e-4;
+  //   r_1 = r_0 (0/0): omega_0 kept;
+  //   r_1 = 1.5 r_0 (an eigenvalue above 1): omega_1 = -1, negative, inside the clamp.
+  const auto layout = BlockLayout::single("x", 2);
+  struct Case {
+    Vec r1;
+    double omega;
+  };
+  for (const Case& c : {Case{{1 - 1e-6, 0.0}, 2.0}, Case{{1.0, 1e6}, 1e-4}, Case{{1.0, 0.0}, 0.5},
+                        Case{{1.5, 0.0}, -1.0}}) {
+    Aitken_Kuttler2008 aitken({.relaxation = 0.5, .scaling = BlockScaling::Mode::None});
+    Vec next(2);
+    aitken.beginWindow(layout);
+    aitken.update(Vec{0.0, 0.0}, Vec{1.0, 0.0}, next);
+    EXPECT_EQ(next, (Vec{0.5, 0.0}));
+    aitken.update(Vec{0.0, 0.0}, c.r1, next);
+    EXPECT_DOUBLE_EQ(aitken.relaxation(), c.omega);
+    EXPECT_DOUBLE_EQ(next[0], c.omega * c.r1[0]);
+    aitken.endWindow(Vec{0.0, 0.0}, c.r1);
+  }
+}
+
+TEST(AccelerationScaling, MeasuresEachBlockOnceAWindow) {
+  // s_b = |x~_b| of the window's first iteration; a block still zero waits for its first
+  // non-zero values and meanwhile keeps the last window's s_b (1 at first).
+  const BlockLayout layout({{"displacement", 2}, {"force", 1}});
+  BlockScaling s;
+  s.beginWindow(layout);
+  s.observe(layout, Vec{0.0, 0.0, -4.0});
+  EXPECT_EQ(s.norm(0), 1.0);
+  EXPECT_EQ(s.norm(1), 4.0);
+  s.observe(layout, Vec{3e-4, 4e-4, 100.0});  // force already measured: stays 4
+  EXPECT_DOUBLE_EQ(s.norm(0), 5e-4);
+  EXPECT_EQ(s.norm(1), 4.0);
+  Vec scaled(3);
+  s.apply(layout, Vec{1e-4, 0.0, 2.0}, scaled);
+  EXPECT_DOUBLE_EQ(scaled[0], 0.2);
+  EXPECT_EQ(scaled[2], 0.5);
+  s.beginWindow(layout);
+  s.observe(layout, Vec{0.0, 0.0, 8.0});  // no displacement this time: last window's kept
+  EXPECT_DOUBLE_EQ(s.norm(0), 5e-4);
+  EXPECT_EQ(s.norm(1), 8.0);
+  s.forget();
+  s.beginWindow(layout);
+  EXPECT_EQ(s.norm(0), 1.0);
+  BlockScaling none(BlockScaling::Mode::None);
+  none.beginWindow(layout);
+  none.observe(layout, Vec{3.0, 4.0, 5.0});
+  EXPECT_EQ(none.norm(0), 1.0);
+  EXPECT_EQ(none.norm(1), 1.0);
+}
+
 // ---- The added-mass problem -----------------------------------------------------------------
 
 BlockLayout serialLayout(const AddedMassChain& c) {
@@ -163,11 +250,84 @@ TEST(AccelerationAddedMass, PlainIterationDivergesAtTheAddedMassRatio) {
   }
 }
 
+TEST(AccelerationAddedMass, AitkenConvergesWherePlainIterationDiverges) {
+  // Serial map, Aitken with omega_0 = 0.5. Constant relaxation with that omega diverges at
+  // m_a/m_s = 10 (|1 - 0.5 (1 + 9.88)| = 4.4), so converging there needs omega to adapt, to
+  // about 1/(1 + |lambda_1|). Measured: 17 evaluations at m_a/m_s = 2, 21 at 10; limits 2x.
+  struct Case {
+    double ratio;
+    int limit;
+  };
+  for (const Case& cs : {Case{2.0, 34}, Case{10.0, 42}}) {
+    const auto c = chain(cs.ratio);
+    const auto layout = serialLayout(c);
+    Aitken_Kuttler2008 aitken({.relaxation = 0.5});
+    const auto run = runWindow(aitken, layout, c.serialMap(c.dt), toStd(c.predicted()),
+                               relativeLimit(layout), 200);
+    ASSERT_TRUE(run.converged) << "m_a/m_s " << cs.ratio;
+    EXPECT_LE(run.evaluations, cs.limit) << "m_a/m_s " << cs.ratio;
+    // The fixed point is the monolithic step; |(I - J)^{-1}| <= 1 for J's negative spectrum.
+    EXPECT_LT(relativeError(run.output, c.monolithic(c.dt)), 1e-8);
+  }
+  // Constant relaxation with omega_0 alone diverges at m_a/m_s = 10 (the claim above).
+  const auto c = chain(10.0);
+  ConstantRelaxation constant({.relaxation = 0.5});
+  const Vec norms =
+      residualHistory(constant, serialLayout(c), c.serialMap(c.dt), toStd(c.predicted()), 20);
+  EXPECT_GT(norms.back(), 1e6 * norms.front());
+}
+
+TEST(AccelerationAddedMass, AitkenOnTheParallelFormIsFragile) {
+  // The parallel map's eigenvalues are +-i sqrt(|lambda_j|): a real omega damps them at best
+  // to sqrt(|l1|/(1 + |l1|)) = 0.81 per iteration (omega = 1/(1 + |l1|)), and Aitken's secant
+  // along the last residual may find r_{k-1} nearly orthogonal to r_k - r_{k-1}, so omega
+  // collapses to min_relaxation and the iteration stalls. Measured at m_a/m_s = 2: omega_0 =
+  // 0.5 converges in 136 evaluations (IQN-ILS: 11); omega_0 = 0.3 or 0.1 stall with |omega| at
+  // 1e-4 for 3000 evaluations, and so do 0.1, 0.5 and 1 at m_a/m_s = 10. Do not pair Aitken
+  // with a parallel scheme (preCICE's documentation advises the same). Limit 300 for the
+  // case that converges; without block scaling it diverges to inf (NumericalError).
+  const auto c = chain(2.0);
+  const auto layout = parallelLayout(c);
+  Aitken_Kuttler2008 aitken({.relaxation = 0.5});
+  const auto run = runWindow(aitken, layout, c.parallelMap(c.dt), Vec(layout.size(), 0.0),
+                             relativeLimit(layout), 300);
+  ASSERT_TRUE(run.converged);
+  const Vec d(run.output.begin(), run.output.begin() + c.nodes);
+  EXPECT_LT(relativeError(d, c.monolithic(c.dt)), 1e-8);
+
+  Aitken_Kuttler2008 unscaled({.relaxation = 0.5, .scaling = BlockScaling::Mode::None});
+  EXPECT_THROW(runWindow(unscaled, layout, c.parallelMap(c.dt), Vec(layout.size(), 0.0),
+                         relativeLimit(layout), 3000),
+               NumericalError);
+}
+
+// ---- A change of interface length -----------------------------------------------------------
+
+TEST(AccelerationLayoutChange, RelaxationsFollowAChangingLength) {
+  // Constant relaxation and Aitken carry nothing across windows but must accept any length;
+  // Aitken starts every window, the changed ones too, from omega_0.
+  Aitken_Kuttler2008 aitken({.relaxation = 0.4});
+  ConstantRelaxation constant({.relaxation = 0.4});
+  for (std::size_t n : {10u, 7u, 12u}) {
+    const LinearMap map(spread(-0.5, 0.8, n), 12);
+    const auto layout = BlockLayout::single("x", n);
+    for (Acceleration* acc :
+         {static_cast<Acceleration*>(&aitken), static_cast<Acceleration*>(&constant)}) {
+      const auto run = runWindow(*acc, layout, map.map(), Vec(n, 0.0), relativeLimit(layout), 2000);
+      EXPECT_TRUE(run.converged) << acc->name() << " n " << n;
+    }
+    aitken.beginWindow(layout);
+    EXPECT_EQ(aitken.relaxation(), 0.4);
+    aitken.endWindow(Vec(n, 0.0), Vec(n, 0.0));
+  }
+}
+
 // ---- The contract of Acceleration -----------------------------------------------------------
 
 std::vector<std::unique_ptr<Acceleration>> oneOfEach() {
   std::vector<std::unique_ptr<Acceleration>> all;
   all.push_back(std::make_unique<ConstantRelaxation>(ConstantRelaxation::Params{}));
+  all.push_back(std::make_unique<Aitken_Kuttler2008>(Aitken_Kuttler2008::Params{}));
   return all;
 }
 
