@@ -8,6 +8,7 @@ add_library(sphdem_acceleration STATIC
   BlockScaling.cpp
   ConstantRelaxation.cpp
   ConvergenceMeasure.cpp
+  IqnIls_Degroote2009.cpp
   ParameterCheck.cpp)
 target_include_directories(sphdem_acceleration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(sphdem_acceleration PUBLIC sphdem_common Eigen3::Eigen)
