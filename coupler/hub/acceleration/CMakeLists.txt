@@ -3,6 +3,7 @@
 # the block-wise convergence measure. The hub owns them; included as "acceleration/...".
 add_library(sphdem_acceleration STATIC
   Acceleration.cpp
+  AccelerationRegistry.cpp
   Aitken_Kuttler2008.cpp
   BlockLayout.cpp
   BlockScaling.cpp

@@ -17,6 +17,7 @@
 #include <numeric>
 
 #include "FixedPointProblems.hpp"
+#include "acceleration/AccelerationRegistry.hpp"
 #include "acceleration/Aitken_Kuttler2008.hpp"
 #include "acceleration/ConstantRelaxation.hpp"
 #include "acceleration/IqnIls_Degroote2009.hpp"
@@ -792,6 +793,93 @@ TEST(AccelerationConvergence, BadLimitsAreErrorsNamingTheBlock) {
                 .find("names block \"pressure\", which the interface does not have; its blocks: "
                       "\"displacement\", \"force\""),
             std::string::npos);
+}
+
+// ---- The registry -----------------------------------------------------------------------------
+
+std::string registryError(const AccelerationSettings& s) {
+  return messageOf<ConfigError>([&] { makeAcceleration(s); });
+}
+
+TEST(AccelerationRegistry, BuildsEachMethodByNameWithItsParameters) {
+  for (const auto& name : accelerationNames()) {
+    AccelerationSettings s;
+    s.method = name;
+    EXPECT_EQ(makeAcceleration(s)->name(), name);
+  }
+  // A parameter that is set takes effect: the first update of IQN-ILS relaxes by it.
+  AccelerationSettings s;
+  s.method = "iqn_ils";
+  s.relaxation = 0.3;
+  s.scaling = "none";
+  const auto acc = makeAcceleration(s);
+  const auto layout = BlockLayout::single("x", 2);
+  Vec next(2);
+  acc->beginWindow(layout);
+  acc->update(Vec{1.0, 2.0}, Vec{2.0, 4.0}, next);
+  EXPECT_EQ(next, (Vec{1.3, 2.6}));
+}
+
+TEST(AccelerationRegistry, AnUnknownNameListsTheValidOnes) {
+  AccelerationSettings s;
+  s.method = "newton";
+  EXPECT_NE(registryError(s).find("unknown acceleration \"newton\"; valid: \"constant\", "
+                                  "\"aitken\", \"iqn_ils\""),
+            std::string::npos);
+  s.method = "IQN-ILS";  // preCICE's spelling
+  const auto m = registryError(s);
+  EXPECT_NE(m.find("unknown acceleration \"IQN-ILS\" (did you mean \"iqn_ils\"?); valid: "
+                   "\"constant\", \"aitken\", \"iqn_ils\""),
+            std::string::npos)
+      << m;
+  s.method = "aitken";
+  s.scaling = "values";
+  EXPECT_NE(registryError(s).find("unknown scaling \"values\" (did you mean \"value\"?); valid: "
+                                  "\"value\", \"none\""),
+            std::string::npos);
+}
+
+TEST(AccelerationRegistry, AParameterTheMethodDoesNotTakeIsAnError) {
+  AccelerationSettings s;
+  s.method = "aitken";
+  s.reusedWindows = 4;
+  EXPECT_NE(registryError(s).find("acceleration \"aitken\" has no parameter reused_windows; its "
+                                  "parameters: \"relaxation\", \"min_relaxation\", "
+                                  "\"max_relaxation\", \"scaling\""),
+            std::string::npos);
+  s = {};
+  s.method = "constant";
+  s.scaling = "value";
+  EXPECT_NE(registryError(s).find("\"constant\" has no parameter scaling"), std::string::npos);
+}
+
+TEST(AccelerationRegistry, OutOfRangeParametersAreNamed) {
+  struct Case {
+    std::string method;
+    std::function<void(AccelerationSettings&)> set;
+    std::string message;
+  };
+  const std::vector<Case> cases{
+      {"constant", [](auto& s) { s.relaxation = 0.0; }, "relaxation = 0 is outside (0, 1]"},
+      {"constant", [](auto& s) { s.relaxation = 1.5; }, "relaxation = 1.5 is outside (0, 1]"},
+      {"aitken", [](auto& s) { s.relaxation = std::nan(""); }, "relaxation = nan is outside"},
+      {"aitken", [](auto& s) { s.minRelaxation = 0.0; }, "min_relaxation = 0 is outside (0, inf)"},
+      {"aitken", [](auto& s) { s.maxRelaxation = 0.3; },
+       "max_relaxation = 0.3 is outside [0.5, inf)"},
+      {"iqn_ils", [](auto& s) { s.relaxation = -0.1; }, "relaxation = -0.1 is outside (0, 1]"},
+      {"iqn_ils", [](auto& s) { s.reusedWindows = -1; }, "reused_windows = -1 is outside [0, inf)"},
+      {"iqn_ils", [](auto& s) { s.maxColumns = 0; }, "max_columns = 0 is outside [1, inf)"},
+      {"iqn_ils", [](auto& s) { s.filterLimit = 1.0; }, "filter_limit = 1 is outside [0, 1)"},
+      {"iqn_ils", [](auto& s) { s.filterLimit = -1e-3; },
+       "filter_limit = -0.001 is outside [0, 1)"},
+  };
+  for (const auto& c : cases) {
+    AccelerationSettings s;
+    s.method = c.method;
+    c.set(s);
+    const auto m = registryError(s);
+    EXPECT_NE(m.find("acceleration \"" + c.method + "\": " + c.message), std::string::npos) << m;
+  }
 }
 
 }  // namespace
