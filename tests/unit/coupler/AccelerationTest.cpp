@@ -131,7 +131,7 @@ TEST(AccelerationLinearMap, PlainIterationDivergesOnAnExpandingMapAndRelaxationC
 
 TEST(AccelerationLinearMap, AitkenConvergesFasterThanItsInitialRelaxation) {
   // Aitken's omega has no closed-form rate on a vector problem; measured: 59 evaluations on the
-  // contracting map, 35 on the expanding one, against 197 and 97 for constant relaxation with
+  // contracting map, 35 on the expanding one, against 198 and 97 for constant relaxation with
   // Aitken's omega_0 = 0.5. The limits (2x measured) catch an omega that stops adapting.
   // The fixed point is checked too: e = (I - A)^{-1} r and |(I - A)^{-1}| = 1/min|1 - lambda|
   // = 5, so |x~ - x*| <= |A| 5 kTolerance |x~| ~ 1e-9 |x*|; 1e-8 leaves room.
@@ -214,8 +214,8 @@ TEST(AccelerationScaling, MeasuresEachBlockOnceAWindow) {
 TEST(AccelerationLinearMap, IqnIlsSolvesALinearMapInAtMostNPlusOneUpdates) {
   // One relaxation, then n columns dr_i = (A - I) dx_i span R^n (distinct eigenvalues, random
   // start) and x~_k + W a is the fixed point: n + 1 updates, n + 2 evaluations (the last one
-  // finds r ~ round-off). Measured: 7 for n = 5, 12 for n = 10 and 21 for n = 20 on both
-  // spectra, with the default parameters (filter 1e-3). Fixed point as in the Aitken test.
+  // finds r ~ round-off). Measured: 7 for n = 5 and 12 for n = 10 on both spectra, 21 and 22
+  // for n = 20, with the default parameters (filter 1e-3). Fixed point as in the Aitken test.
   for (const auto* lambda : {&kContracting, &kExpanding}) {
     for (std::size_t n : {5u, 10u, 20u}) {
       const auto spectrum = spread(lambda->front(), lambda->back(), n);
@@ -414,9 +414,9 @@ TEST(AccelerationAddedMass, BlockScalingSavesIterationsWithUnitsApart) {
 TEST(AccelerationAddedMass, TimeSteppingWithReuseMatchesTheMonolithicSolution) {
   // 20 windows (backward-Euler steps) of the parallel scheme under a load that changes every
   // window. The converged partitioned step is the monolithic one: error <= ~2 kTolerance per
-  // step, carried by a stable integrator, over 20 steps: 1e-8 (measured 4e-11). The Jacobian
+  // step, carried by a stable integrator, over 20 steps: 1e-8 (measured 1.7e-11). The Jacobian
   // is the same in every window, so reused columns make later windows cheaper: measured with
-  // reuse 8, 11 evaluations in the first window and 2 to 13 (mean 3.5) in the others, 81 in
+  // reuse 8, 11 evaluations in the first window and 2 to 13 (mean 3.7) in the others, 81 in
   // all against 216 without reuse. Asserted: the later windows' mean below the first, and the
   // total below 0.6 of the one without reuse.
   const auto run = [](int reuse) {
