@@ -197,6 +197,7 @@ def main(argv=None) -> int:
                                  else "within tolerance")
         if a.update_baseline:
             baseline.setdefault(c.tier, {})[c.name] = harness.baseline_entry(c, values, meta)
+            entry["baseline"] = "this run (--update-baseline)"
 
     with open(os.path.join(out, "results.json"), "w") as f:
         json.dump(results, f, indent=1)

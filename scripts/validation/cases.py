@@ -189,7 +189,7 @@ def cantilever(tier: str) -> Case:
                    paper=10322.1, paper_note="Table 3", reference=SIGMA_ULT * (H_NOM ** 2 / 6) / L,
                    reference_note="σ_ult Z / L (Eqs. 32–33)",
                    target=Target("within", 0.05, ref=SIGMA_ULT * (H_NOM ** 2 / 6) / L,
-                                 relative=True), headline=True),
+                                 relative=True), digits=5, headline=True),
             Figure("failure_mode", "failure: mode of the first broken bond", "",
                    lambda s: s["failure_mode"], exact("a label")),
             Figure("failure_x_m", "failure: x of the first broken bond", "m",
