@@ -7,7 +7,7 @@ set(harness_env
     "SPHDEM_BUILD=${PROJECT_BINARY_DIR}"
     "PYTHONPATH=${PROJECT_SOURCE_DIR}/scripts"
     "PYTHONDONTWRITEBYTECODE=1")
-foreach(suite test_harness_units)
+foreach(suite test_harness_units test_baseline test_docs test_regression_check)
   add_test(NAME validation.harness.${suite}
            COMMAND /usr/bin/python3 -m unittest -v ${suite}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
