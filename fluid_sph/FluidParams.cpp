@@ -14,6 +14,11 @@ void declareBox(config::Schema& s, BoxSpec& b, bool isWall) {
   s.vec2("max", b.max).unit("m").required().doc("Upper-right corner [x, y]");
   if (isWall)
     s.boolean("gate", b.gate).doc("A gate removed at t = 0: listed for the record, not created");
+  else
+    s.real("head", b.head).unit("m").nonNegative().doc(
+        "Hydrostatic start: the free surface lies this far above the block's top, P = ρ0 |g| "
+        "(max_y + head − y); 0: the top is the free surface. For water under a floating body, "
+        "the body's draft, so the pressure there is the one the water beside it has");
 }
 
 std::string num(double v) {

@@ -15,6 +15,7 @@ struct BoxSpec {
   std::array<double, 2> min{0, 0};
   std::array<double, 2> max{0, 0};
   bool gate = false;  // walls only: a gate removed at t = 0 (not created)
+  double head = 0.0;  // blocks only: hydrostatic start from max[1] + head (the free surface)
 };
 
 /// A wall along the segment a → b: two layers of boundary particles at Δp/2 spacing on its

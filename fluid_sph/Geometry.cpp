@@ -45,7 +45,7 @@ ParticleSet buildParticles(const FluidParams& p, const Eos_Tait& eos, double gra
   std::vector<int> source;  // which block/wall made each particle (for messages)
   std::int64_t nextId = 0;
   for (std::size_t k = 0; k < p.blocks.size(); ++k) {
-    const double top = p.blocks[k].max[1];
+    const double top = p.blocks[k].max[1] + p.blocks[k].head;  // the free surface above it
     fillBox(p.blocks[k], dp, [&](double x, double y) {
       const double pr = rho0 * gravity * (top - y);  // hydrostatic start
       const double rho = eos.density(pr);            // Eq. (44) inverted

@@ -2,7 +2,9 @@
 // Particles from the case geometry (paper §3.5, §3.8):
 //  - fluid blocks: a Δp lattice whose first row and column sit Δp/2 inside the block's edges,
 //    so each particle owns a Δp × Δp cell of the block; hydrostatic start: P = ρ0 |g| (y_top − y)
-//    with y_top the block's top, ρ from the inverted Tait EOS (Eq. 44), m = ρ Δp² (Eq. 55);
+//    with y_top the block's top plus its `head` (0 unless water stands higher beside it, as
+//    beside a floating body resting on the block), ρ from the inverted Tait EOS (Eq. 44),
+//    m = ρ Δp² (Eq. 55);
 //  - wall boxes: a Δp/2 lattice placed the same way (a box Δp thick holds two layers), so a wall
 //    box that touches a fluid block puts its first layer Δp/4 outside the block edge, 3Δp/4 from
 //    the first fluid row;

@@ -111,3 +111,39 @@ TEST(FluidConfig, GateIsNotCreated) {
   EXPECT_EQ(solver.particles().count(Kind::Fluid), 100u);
   EXPECT_EQ(solver.particles().count(Kind::Boundary), 48u);
 }
+
+// [[fluid.blocks]] head: a block under a floating body starts with the pressure of the water
+// beside it. Two stacked blocks (top one 0.02 m deep, its surface at y = 0.1) against one block
+// whose top is 0.08 m with head = 0.02: the same pressure at the same depth, and head = 0
+// (the default) is the block's own top as before.
+TEST(FluidConfig, BlockHeadSetsTheHydrostaticStart) {
+  auto pressureAt = [](const std::string& blocks, double x, double y) {
+    FluidParams p;
+    config::Schema s;
+    declare(s, p);
+    config::CaseFile::fromString("[fluid]\nparticle_spacing = 0.01\n" + blocks, "tank.toml")
+        .parse("fluid", s);
+    validate(p, "tank.toml");
+    FluidSolver solver(p, {0.0, -9.81}, "tank.toml");
+    const auto& ps = solver.particles();
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (std::abs(ps.x[i] - x) < 1e-9 && std::abs(ps.y[i] - y) < 1e-9) return ps.p[i];
+    ADD_FAILURE() << "no particle at " << x << ", " << y;
+    return 0.0;
+  };
+  const std::string below = "[[fluid.blocks]]\nmin = [0.0, 0.0]\nmax = [0.1, 0.08]\n";
+  const double full = pressureAt(
+      below + "head = 0.02\n[[fluid.blocks]]\nmin = [0.0, 0.08]\nmax = [0.1, 0.1]\n", 0.055,
+      0.035);
+  const double own = pressureAt(below, 0.055, 0.035);
+  const double column = pressureAt("[[fluid.blocks]]\nmin = [0.0, 0.0]\nmax = [0.1, 0.1]\n",
+                                   0.055, 0.035);
+  // rho0 |g| (top - y): 0.08 + 0.02 is the column's 0.1 to the last bit or two, hence a
+  // relative 1e-12 (the pressures are ~640 Pa; the one-block case is what it was before).
+  EXPECT_NEAR(full, column, 1e-12 * column);
+  EXPECT_NEAR(own, 1000.0 * 9.81 * (0.08 - 0.035), 1e-12 * own);
+  EXPECT_GT(full - own, 0.99 * 1000.0 * 9.81 * 0.02);
+  expectHas(errorOf("[fluid]\nparticle_spacing = 0.01\n[[fluid.blocks]]\nmin = [0.0, 0.0]\n"
+                    "max = [0.1, 0.1]\nhead = -0.01\n"),
+            {"tank.toml", "head"});
+}
