@@ -48,6 +48,10 @@ void SolidWriter::write(const Solver& s) {
   frames_.vector("displacement", p.ux, p.uy);
   frames_.vector("force", p.fx, p.fy);
   frames_.scalar("rotation", p.theta);
+  // Leapfrog half-step spin, like velocity, and the mass (with mass_scale): the kinetic energy
+  // Σ ½ m v² + ½ I ω² (I = ½ m r², a disc) from the frames alone.
+  frames_.scalar("angular_velocity", p.omega);
+  frames_.scalar("mass", p.mass);
   s.particleStress(a_, b_, c_);
   frames_.scalar("sigma11", a_);
   frames_.scalar("sigma22", b_);

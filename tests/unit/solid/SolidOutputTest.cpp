@@ -44,6 +44,12 @@ TEST(SolidOutput, FramesAndResultReadBack) {
   EXPECT_EQ(flags[1], 0.0);
   for (const char* f : {"sigma11", "radius", "id", "velocity", "bond_sigma_n", "bond_mode"})
     EXPECT_NO_THROW(output::readDataset(h5, std::string("/frames/000001/") + f)) << f;
+  // The mass is rho pi r^2 thickness (thickness 1 m by default): 2800 pi 0.0005^2 kg, the
+  // clamped discs' too; the spin is written beside it (scripts/gate_energy.py reads both).
+  auto mass = output::readDataset(h5, "/frames/000001/mass");
+  ASSERT_EQ(mass.size(), 7u);
+  EXPECT_DOUBLE_EQ(mass[0], 2800.0 * 3.14159265358979323846 * 0.0005 * 0.0005);
+  EXPECT_EQ(output::readDataset(h5, "/frames/000001/angular_velocity").size(), 7u);
   // Under gravity the free discs have started to fall.
   auto disp = output::readDataset(h5, "/frames/000002/displacement");
   EXPECT_LT(disp[3 * 3 + 1], 0.0);
