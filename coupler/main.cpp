@@ -5,7 +5,10 @@
 #include "Checkpoints.hpp"
 #include "Coupler.hpp"
 #include "Replay.hpp"
+#include "common/CommandLine.hpp"
 #include "common/Error.hpp"
+#include "common/ExitCodes.hpp"
+#include "coupler/adapter/ExitCodeFor.hpp"
 #include "common/Log.hpp"
 #include "common/Progress.hpp"
 #include "common/config/CaseFile.hpp"
@@ -45,7 +48,7 @@ int main(int argc, char** argv) {
   app.add_option("--connect-timeout", connectTimeoutOverride,
                  "Override [coupling] connect_timeout (s), the coupler's wait for Hello")
       ->check(CLI::PositiveNumber);
-  CLI11_PARSE(app, argc, argv);
+  if (auto rc = parseCommandLine(app, argc, argv, "coupler")) return *rc;
 
   config::CaseSettings caseSettings;
   config::CouplingSettings coupling;
@@ -108,7 +111,7 @@ int main(int argc, char** argv) {
         return 0;
       }
       spdlog::warn("{}", verdict);
-      return warnOnly && !result.aborted ? 0 : 1;
+      return warnOnly && !result.aborted ? kSuccess : kCheckFailed;
     }
     o.recordPath = runDir + "/coupling.h5";
     o.recordMessages = coupling.recordMessages;
@@ -133,9 +136,9 @@ int main(int argc, char** argv) {
     coupler.run();
     spdlog::info("coupled run finished: {} windows, largest third-law residual {:.3e} N; record "
                  "in {}", coupler.windows(), coupler.largestResidual(), o.recordPath);
-    return 0;
+    return kSuccess;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
-    return 2;
+    return exitCodeFor(e);
   }
 }

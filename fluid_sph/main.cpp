@@ -7,7 +7,10 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "common/CommandLine.hpp"
 #include "common/Error.hpp"
+#include "common/ExitCodes.hpp"
+#include "coupler/adapter/ExitCodeFor.hpp"
 #include "common/Log.hpp"
 #include "fluid_sph/CoupledRun.hpp"
 #include "fluid_sph/FluidRun.hpp"
@@ -26,7 +29,7 @@ int main(int argc, char** argv) {
   app.add_flag("--config-reference", reference, "Print the case-file reference and exit");
   app.add_flag("--coupled", coupled,
                "Run as the fluid participant of a coupled run ([coupling] names the coupler)");
-  CLI11_PARSE(app, argc, argv);
+  if (auto rc = sphdem::parseCommandLine(app, argc, argv, "fluid_sph")) return *rc;
   try {
     if (reference) {
       std::cout << sphdem::fluid::configReference();
@@ -39,12 +42,9 @@ int main(int argc, char** argv) {
     auto r = coupled ? sphdem::fluid::runCoupled(casePath, options)
                      : sphdem::fluid::runCase(casePath, options);
     spdlog::info("run directory {}, wall time {:.2f} s", r.runDir, r.wallSeconds);
-    return 0;
-  } catch (const sphdem::UserError& e) {
-    spdlog::error("{}", e.what());
-    return 2;
+    return sphdem::kSuccess;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
-    return 1;
+    return sphdem::exitCodeFor(e);
   }
 }

@@ -6,7 +6,10 @@
 
 #include <iostream>
 
+#include "common/CommandLine.hpp"
 #include "common/Error.hpp"
+#include "common/ExitCodes.hpp"
+#include "coupler/adapter/ExitCodeFor.hpp"
 #include "common/Log.hpp"
 #include "common/config/CaseFile.hpp"
 #include "solid_dem/config/SolidConfig.hpp"
@@ -25,7 +28,7 @@ int main(int argc, char** argv) {
   app.add_flag("--config-reference", reference, "Print the Markdown reference of the case keys");
   app.add_flag("--coupled", coupled,
                "Run as the solid participant of a coupled run ([coupling] names the coupler)");
-  CLI11_PARSE(app, argc, argv);
+  if (auto rc = sphdem::parseCommandLine(app, argc, argv, "solid_dem")) return *rc;
   if (reference) {
     std::cout << sphdem::solid::configReference();
     return 0;
@@ -39,12 +42,9 @@ int main(int argc, char** argv) {
       sphdem::solid::runCoupled(c, file, {outDir, threads});
     else
       sphdem::solid::runStandalone(c, {outDir, threads});
-  } catch (const sphdem::UserError& e) {
-    spdlog::error("{}", e.what());
-    return 2;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
-    return 1;
+    return sphdem::exitCodeFor(e);
   }
-  return 0;
+  return sphdem::kSuccess;
 }

@@ -52,11 +52,11 @@ void checkIpcPath(const std::string& endpoint) {
   const std::string path = endpoint.substr(6);
   switch (probeIpc(path)) {
     case IpcState::NotSocket:
-      throw CouplingError("cannot bind endpoint '" + endpoint + "': " + path +
+      throw EndpointError("cannot bind endpoint '" + endpoint + "': " + path +
                           " exists and is not a socket; refusing to replace it (remove it, or "
                           "choose another run directory or [coupling] endpoint)");
     case IpcState::Listening:
-      throw CouplingError("cannot bind endpoint '" + endpoint +
+      throw EndpointError("cannot bind endpoint '" + endpoint +
                           "': another coupler is already listening there (is a run using this "
                           "run directory still going?); stop it or use another --out");
     default:  // missing, or stale (left by a coupler that was killed): bind replaces it
@@ -233,7 +233,7 @@ Channel::Channel(Kind kind, const std::string& endpoint, const std::string& iden
   if (endpoint.rfind("ipc://", 0) == 0) {
     const std::size_t length = endpoint.size() - 6, most = sizeof(sockaddr_un::sun_path) - 1;
     if (length > most)
-      throw CouplingError("cannot " + std::string(kind == Kind::Router ? "bind" : "connect to") +
+      throw EndpointError("cannot " + std::string(kind == Kind::Router ? "bind" : "connect to") +
                           " endpoint '" + endpoint + "': the socket path is " +
                           std::to_string(length) + " characters, more than the " +
                           std::to_string(most) + " a Unix socket allows; use a shorter run "
@@ -249,7 +249,7 @@ Channel::Channel(Kind kind, const std::string& endpoint, const std::string& iden
       socket_->connect(endpoint);
     }
   } catch (const zmq::error_t& e) {
-    throw CouplingError("cannot " + std::string(kind == Kind::Router ? "bind" : "connect to") +
+    throw EndpointError("cannot " + std::string(kind == Kind::Router ? "bind" : "connect to") +
                         " endpoint '" + endpoint + "': " + e.what() +
                         (kind == Kind::Router && e.num() == EADDRINUSE
                              ? " (is another coupler running, or the port in use?)"

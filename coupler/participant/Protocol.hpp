@@ -28,6 +28,14 @@ class CouplingError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The case's endpoint cannot be used: bind or connect refused (a socket path too long, a port
+/// in use, a file there that is not a socket). The fix is in the case or the command line, so
+/// the programs exit with the input-error code for it (README, exit codes).
+class EndpointError : public CouplingError {
+ public:
+  using CouplingError::CouplingError;
+};
+
 /// A peer that did not answer within the deadline (dead or hung), or that told us to stop.
 class PeerError : public CouplingError {
  public:

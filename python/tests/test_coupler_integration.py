@@ -161,7 +161,7 @@ class RealCouplerTest(unittest.TestCase):
             finally:
                 fluid.close()
                 context.term()
-            self.assertEqual(coupler.wait(), 2)
+            self.assertEqual(coupler.wait(), 3)  # a peer failure (README, exit codes)
             self.assertIn("no InterfaceForces from the fluid (hung_fluid)", coupler.output())
 
     def test_a_window_longer_than_the_timeout_completes_on_heartbeats(self):
@@ -216,7 +216,7 @@ class RealCouplerTest(unittest.TestCase):
             with self.assertRaisesRegex(PeerError, r"stopped the run: coupler: the fluid \(py_fluid\) "
                                                    "failed: RuntimeError: fluid diverged"):
                 solid.outcome()
-            self.assertEqual(coupler.wait(), 2)
+            self.assertEqual(coupler.wait(), 3)  # a peer failure (README, exit codes)
 
 
 if __name__ == "__main__":

@@ -18,6 +18,9 @@ import zmq
 
 from sphdem_coupling._proto import pb
 
+# The exit codes of common/ExitCodes.hpp (README, "Exit codes"): a test names the one it expects.
+SUCCESS, RUN_FAILURE, INPUT_ERROR, PEER_FAILURE, CHECK_FAILED = 0, 1, 2, 3, 4
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 BUILD = os.environ.get("SPHDEM_BUILD", os.path.join(ROOT, "build"))

@@ -2,16 +2,16 @@
 """The real coupler against fake participants (raw DEALERs) that send it malformed, truncated,
 oversized, wrong-version, out-of-order and non-finite messages and unknown or duplicate ids.
 Each must be refused with an error that names the sender and the field, the other participant
-told to stop, and the coupler must exit 2 — never crash, never hang."""
+told to stop, and the coupler must exit 3 (a peer failure) — never crash, never hang."""
 import math
 import os
 import time
 import unittest
 
-from hostile import (STATE, Peer, Process, TempDir, assert_clean_exit, envelope,
+from hostile import (PEER_FAILURE, STATE, Peer, Process, TempDir, assert_clean_exit, envelope,
                      forces_fields, state_fields, write_case)
 
-COUPLER_ERROR = 2
+COUPLER_ERROR = PEER_FAILURE  # a peer broke the protocol
 COUPLING = "window = 4.0e-5\ntimeout = 3.0\nconnect_timeout = 20.0\n"
 
 
@@ -53,7 +53,7 @@ class HostileParticipantsTest(unittest.TestCase):
         return fluid, solid
 
     def refused(self, expected, stopped=()):
-        """The coupler exits 2 with `expected` in its log; each peer in `stopped` got a Stop
+        """The coupler exits 3 (a peer failure) with `expected` in its log; each peer in `stopped` got a Stop
         with the same reason."""
         status = self.coupler.wait(30)
         out = self.coupler.output()

@@ -9,7 +9,8 @@ import socket
 import time
 import unittest
 
-from hostile import Peer, Process, TempDir, assert_clean_exit, envelope, run, write_case
+from hostile import (INPUT_ERROR, PEER_FAILURE, Peer, Process, TempDir, assert_clean_exit,
+                     envelope, run, write_case)
 
 SIDES = ("fluid", "solid")
 ALL = ("coupler", "fluid", "solid")
@@ -27,7 +28,7 @@ class EndpointTest(unittest.TestCase):
             port = busy.getsockname()[1]
             case = write_case(d, f'endpoint = "tcp://127.0.0.1:{port}"\n')
             code, out = run("coupler", case, "--out", os.path.join(d, "run"), directory=d)
-            assert_clean_exit(self, code, 2, out)
+            assert_clean_exit(self, code, INPUT_ERROR, out)
             self.assertIn(f"cannot bind endpoint 'tcp://127.0.0.1:{port}': Address already in "
                           "use (is another coupler running, or the port in use?)", out)
 
@@ -43,7 +44,7 @@ class EndpointTest(unittest.TestCase):
                 with self.subTest(side=side):
                     code, out = run(side, case, "--coupled", "--out", os.path.join(d, side),
                                     "--threads", "1", directory=d, timeout=60)
-                    assert_clean_exit(self, code, 1, out)
+                    assert_clean_exit(self, code, PEER_FAILURE, out)
                     self.assertIn(f"no Welcome from the coupler at tcp://127.0.0.1:{port} "
                                   "within 1 s", out)
 
@@ -63,7 +64,7 @@ class EndpointTest(unittest.TestCase):
                 with self.subTest(side=side):
                     code, out = run(side, case, "--coupled", "--out", run_dir, "--threads", "1",
                                     directory=d, timeout=60)
-                    assert_clean_exit(self, code, 1, out)
+                    assert_clean_exit(self, code, PEER_FAILURE, out)
                     self.assertIn(f"no Welcome from the coupler at ipc://{ipc} within 1 s", out)
                     self.assertIn(f"{ipc} exists but nothing listens on it (a stale socket file "
                                   "left by a coupler that was killed?)", out)
@@ -73,7 +74,7 @@ class EndpointTest(unittest.TestCase):
             run_dir = os.path.join(d, "run")
             case = write_case(d, "connect_timeout = 1.0\n")
             code, out = run("solid", case, "--coupled", "--out", run_dir, directory=d, timeout=60)
-            assert_clean_exit(self, code, 1, out)
+            assert_clean_exit(self, code, PEER_FAILURE, out)
             self.assertIn(os.path.join(run_dir, "coupler.ipc") + " does not exist: is the "
                           "coupler running, with the same run directory (--out)?", out)
 
@@ -92,7 +93,7 @@ class EndpointTest(unittest.TestCase):
                 _, err = peer.recv_body("error", timeout=20)
                 self.assertIn("case hash 0 differs", err.error.reason)
                 code = coupler.wait(20)
-                assert_clean_exit(self, code, 2, coupler.output())
+                assert_clean_exit(self, code, PEER_FAILURE, coupler.output())
             finally:
                 if peer:
                     peer.close()
@@ -110,7 +111,7 @@ class EndpointTest(unittest.TestCase):
                     self.assertIsNone(first.process.poll(), first.output())
                     time.sleep(0.05)
                 code, out = run("coupler", case, "--out", run_dir, directory=d)
-                assert_clean_exit(self, code, 2, out)
+                assert_clean_exit(self, code, INPUT_ERROR, out)
                 self.assertIn(f"cannot bind endpoint 'ipc://{ipc}': another coupler is already "
                               "listening there", out)
                 self.assertIsNone(first.process.poll(), "the first coupler must keep running")
@@ -126,7 +127,7 @@ class EndpointTest(unittest.TestCase):
                 with self.subTest(program=program):
                     args = [] if program == "coupler" else ["--coupled"]
                     code, out = run(program, case, *args, "--out", run_dir, directory=d)
-                    assert_clean_exit(self, code, 2 if program == "coupler" else 1, out)
+                    assert_clean_exit(self, code, INPUT_ERROR, out)
                     verb = "bind" if program == "coupler" else "connect to"
                     self.assertIn(f"cannot {verb} endpoint 'ipc://{ipc}': the socket path is "
                                   f"{len(ipc)} characters, more than the 107 a Unix socket "
@@ -140,7 +141,7 @@ class EndpointTest(unittest.TestCase):
             with open(ipc, "w") as f:
                 f.write("precious")
             code, out = run("coupler", write_case(d, ""), "--out", run_dir, directory=d)
-            assert_clean_exit(self, code, 2, out)
+            assert_clean_exit(self, code, INPUT_ERROR, out)
             self.assertIn(f"{ipc} exists and is not a socket; refusing to replace it", out)
             with open(ipc) as f:
                 self.assertEqual(f.read(), "precious")
@@ -153,7 +154,7 @@ class FileTest(unittest.TestCase):
             for program in ALL:
                 with self.subTest(program=program):
                     code, out = run(program, missing, *coupled_args(program), directory=d)
-                    assert_clean_exit(self, code, 2, out)
+                    assert_clean_exit(self, code, INPUT_ERROR, out)
                     self.assertIn(f"{missing}: cannot open the case file: it does not exist", out)
 
     def test_case_file_that_is_a_directory(self):
@@ -161,7 +162,7 @@ class FileTest(unittest.TestCase):
             for program in ALL:
                 with self.subTest(program=program):
                     code, out = run(program, d, *coupled_args(program), directory=d)
-                    assert_clean_exit(self, code, 2, out)
+                    assert_clean_exit(self, code, INPUT_ERROR, out)
                     self.assertIn(f"{d}: cannot open the case file: it is a directory", out)
 
     @unittest.skipIf(os.geteuid() == 0, "root reads any file")
@@ -172,7 +173,7 @@ class FileTest(unittest.TestCase):
             for program in ALL:
                 with self.subTest(program=program):
                     code, out = run(program, case, *coupled_args(program), directory=d)
-                    assert_clean_exit(self, code, 2, out)
+                    assert_clean_exit(self, code, INPUT_ERROR, out)
                     self.assertIn(f"{case}: cannot open the case file: Permission denied", out)
 
     def test_run_directory_under_a_file(self):
@@ -185,12 +186,12 @@ class FileTest(unittest.TestCase):
                     out_dir = os.path.join(blocker, "run")
                     code, out = run(program, case, *coupled_args(program), "--out", out_dir,
                                     directory=d)
-                    assert_clean_exit(self, code, 2, out)
+                    assert_clean_exit(self, code, INPUT_ERROR, out)
                     self.assertIn(f"{out_dir}: cannot create the run directory: Not a directory",
                                   out)
                     code, out = run(program, case, *coupled_args(program), "--out", blocker,
                                     directory=d)
-                    assert_clean_exit(self, code, 2, out)
+                    assert_clean_exit(self, code, INPUT_ERROR, out)
                     self.assertIn(f"{blocker}: cannot use it as the run directory: it exists "
                                   "and is not a directory", out)
 
@@ -210,7 +211,7 @@ class FileTest(unittest.TestCase):
                 with self.subTest(program=program):
                     code, out = run(program, case, *coupled_args(program), "--out", locked,
                                     directory=d)
-                    assert_clean_exit(self, code, 2, out)
+                    assert_clean_exit(self, code, INPUT_ERROR, out)
                     self.assertIn(f"{locked}: {why}", out)
             if os.geteuid() != 0:
                 os.chmod(locked, 0o700)

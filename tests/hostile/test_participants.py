@@ -7,11 +7,12 @@ import math
 import os
 import unittest
 
-from hostile import (Peer, Process, TempDir, assert_clean_exit, envelope, forces_fields,
-                     state_fields, welcome_fields, write_case)
+from hostile import (INPUT_ERROR, PEER_FAILURE, RUN_FAILURE, Peer, Process, TempDir,
+                     assert_clean_exit, envelope, forces_fields, state_fields, welcome_fields,
+                     write_case)
 
-# A CouplingError (a peer's message refused) is not a user error: both programs exit 1.
-PEER_ERROR = 1
+# A CouplingError (a peer's message refused) is a peer failure: both programs exit 3.
+PEER_ERROR = PEER_FAILURE
 
 
 class FakeCouplerTest(unittest.TestCase):
@@ -165,9 +166,9 @@ class FakeCouplerTest(unittest.TestCase):
         # Finite, but 1e12 m away: it would blow up the cell grid. The fluid names it.
         self.fluid_gets(state_fields(x=[0.1, 1e12, 0.1]),
                         "structure particle id 2 at (1e+12, 0.002) is outside the fluid's "
-                        "domain", code=2)
+                        "domain", code=INPUT_ERROR)
         self.fluid_gets(state_fields(vx=[0.0, 0.0, 1e200]),
-                        "structure particle id 3 moves at 1e+200 m/s", code=2)
+                        "structure particle id 3 moves at 1e+200 m/s", code=INPUT_ERROR)
 
     # ---- inside a window: the solid gets hostile InterfaceForces -------------------------
 
@@ -197,7 +198,8 @@ class FakeCouplerTest(unittest.TestCase):
         # 1e300 N passes the finiteness check; it flings the discs 1e280 m away within a step.
         # The solid names the particle before its contact grid asks for 1e570 cells.
         out = self.solid_gets(lambda ids: forces_fields(ids=ids, fx=[1e300] * len(ids)),
-                              "it was flung away (non-finite or huge external forces")
+                              "it was flung away (non-finite or huge external forces",
+                              code=RUN_FAILURE)  # the solid's own run blew up (NumericalError)
         self.assertRegex(out, r"solid: particle \d+ is at \(")
 
     def test_solid_refuses_forces_out_of_order(self):

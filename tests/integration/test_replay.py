@@ -90,7 +90,7 @@ class ReplayTest(unittest.TestCase):
         with open(changed, "w") as f:
             f.write(text)
         r = self.replay("solid", os.path.join(self.dir, "replay_changed"), case=changed)
-        self.assertEqual(r.returncode, 1, r.stdout + r.stderr)
+        self.assertEqual(r.returncode, 4, r.stdout + r.stderr)  # kCheckFailed (README, exit codes)
         m = re.search(r"first difference at window (\d+), field (\w+), id (\d+): (\S+) vs (\S+)",
                       r.stdout)
         self.assertIsNotNone(m, r.stdout + r.stderr)
