@@ -17,8 +17,9 @@
 # About 5-10 min on 2 cores. Timings on a shared machine are low and noisy: the load average is
 # recorded before and after each part; compare figures from one quiet machine only.
 set -euo pipefail
+self=$(realpath "$0")
 cd "$(dirname "$0")/.."
-usage() { sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,18p' "$self" | sed 's/^# \{0,1\}//'; exit "${1:-2}"; }
 
 build=build
 out=runs/bench
@@ -49,7 +50,7 @@ while [ $# -gt 0 ]; do
       fluid_sizes=5000,20000; fluid_ps=2e6; solid_sizes=5000,20000; solid_ps=2e6
       exchange_sizes=100,10000; exchange_repeats=1; repeats=1; shift ;;
     --no-build) do_build=0; shift ;;
-    -h|--help) usage ;;
+    -h|--help) usage 0 ;;
     *) echo "bench: unknown option '$1'" >&2; usage ;;
   esac
 done

@@ -8,6 +8,8 @@
 # (GOMP_SPINCOUNT=3000, as scripts/bench.sh, which says why) unless OMP_WAIT_POLICY or
 # GOMP_SPINCOUNT is set.
 set -euo pipefail
+case "${1:-}" in -h|--help)  # the header above is the usage
+  awk 'NR > 1 && !/^#/ { exit } NR > 1 { sub(/^# ?/, ""); print }' "$0"; exit 0 ;; esac
 cd "$(dirname "$0")/.."
 if [ -z "${OMP_WAIT_POLICY:-}" ] && [ -z "${GOMP_SPINCOUNT:-}" ]; then
   export GOMP_SPINCOUNT=3000

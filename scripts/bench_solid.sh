@@ -8,6 +8,8 @@
 #                          [--threads 1,2] [--repeats 1] [--json F] [...]
 # BUILD_DIR defaults to build. scripts/bench.sh runs this with the fluid and coupling benchmarks.
 set -euo pipefail
+case "${1:-}" in -h|--help)  # the header above is the usage
+  awk 'NR > 1 && !/^#/ { exit } NR > 1 { sub(/^# ?/, ""); print }' "$0"; exit 0 ;; esac
 cd "$(dirname "$0")/.."
 BUILD_DIR=${BUILD_DIR:-build}
 exe="$BUILD_DIR/solid_dem/bench_solid"

@@ -2,11 +2,13 @@
 # Builds the libFuzzer targets (fuzz/) with clang and -fsanitize=fuzzer,address,undefined in
 # their own build directory, makes a seed corpus from configs/ and real protocol messages, and
 # runs each target for a bounded time. A crash, sanitizer report, leak or timeout is a finding:
-# its reproducer lands in $FUZZ_DIR/findings/<target>/ and the script exits 1.
+# its reproducer lands in $FUZZ_DIR/findings/<target>/ and the script exits 4.
 #
 #   scripts/fuzz.sh [SECONDS_PER_TARGET]        (default $FUZZ_SECONDS or 60)
 #   FUZZ_BUILD_DIR=build-fuzz  FUZZ_JOBS=1  SEED_BUILD=build (solvers that give real messages)
 set -euo pipefail
+case "${1:-}" in -h|--help)  # the header above is the usage
+  awk 'NR > 1 && !/^#/ { exit } NR > 1 { sub(/^# ?/, ""); print }' "$0"; exit 0 ;; esac
 cd "$(dirname "$0")/.."
 SECONDS_PER_TARGET=${1:-${FUZZ_SECONDS:-60}}
 BUILD_DIR=${FUZZ_BUILD_DIR:-build-fuzz}
@@ -57,7 +59,7 @@ for t in "${TARGETS[@]}"; do
   if [ $rc -ne 0 ] || [ "$n_found" -ne 0 ]; then
     line="$line (exit $rc) -- FINDING, see $log and $findings/"
     grep -m1 -E "ERROR: |runtime error|Assertion|a refusal|abort" "$log" || true
-    status=1
+    status=4  # a check failed (README, exit codes)
   fi
   echo "fuzz.sh: $line"
   summary+=("$line")

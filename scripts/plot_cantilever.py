@@ -4,7 +4,7 @@ discs at their deformed positions coloured by the particle stress sigma11 [MPa].
 
     /usr/bin/python3 scripts/plot_cantilever.py runs/.../solid.h5 out.png
 """
-import sys
+import argparse
 
 import h5py
 import matplotlib
@@ -16,9 +16,12 @@ from matplotlib.patches import Circle  # noqa: E402
 
 
 def main():
-    if len(sys.argv) != 3:
-        sys.exit(__doc__)
-    h5, png = sys.argv[1], sys.argv[2]
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("solid_h5", help="a solid_dem run's solid.h5 (its last frame is drawn)")
+    ap.add_argument("png", help="the PNG to write")
+    a = ap.parse_args()
+    h5, png = a.solid_h5, a.png
     with h5py.File(h5, "r") as f:
         last = sorted(f["frames"].keys())[-1]
         g = f["frames"][last]

@@ -12,8 +12,9 @@
 # (default 86400 s). Prints the coupler's verdict; exits non-zero on a difference or failure.
 set -uo pipefail
 
-usage() { sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit "${1:-2}"; }
 [ $# -ge 1 ] || usage
+case $1 in -h|--help) usage 0 ;; esac
 record=$1; shift
 side=""; case_file=""; out=""; threads=${OMP_NUM_THREADS:-1}
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -28,7 +29,7 @@ while [ $# -gt 0 ]; do
     --debugger) debugger=$2; shift 2 ;;
     --warn-only) coupler_args+=(--warn-only); shift ;;
     --tolerance) coupler_args+=(--tolerance "$2"); shift 2 ;;
-    -h|--help) usage ;;
+    -h|--help) usage 0 ;;
     -*) echo "replay: unknown option '$1'" >&2; usage ;;
     *) [ -z "$case_file" ] || { echo "replay: one case file only" >&2; usage; }; case_file=$1; shift ;;
   esac

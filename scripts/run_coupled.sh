@@ -5,7 +5,8 @@
 #       [--cpu auto|none|K] [--debug solid|fluid [--debugger "gdb --args"]]
 #       [--manual solid|fluid] [-- extra args]
 #
-# Each program's log goes to DIR/<program>.log (DIR defaults to runs/<case file name>). The
+# Each program writes its log to DIR/<program>.log and its terminal output to DIR/<name>.out
+# (coupler.out, fluid.out, solid.out; DIR defaults to runs/<case file name>). The
 # coupler's progress is shown while it runs. If any of the three exits non-zero the others are
 # stop by themselves (each names the dead or failed peer in its log; they are killed only if
 # still running $SPHDEM_STOP_GRACE s later, default 10), the failing one is named with the tail
@@ -21,10 +22,14 @@
 # CPU costs a cross-CPU wake-up at every hop (elastic gate, 2-core VM: 27 % of the wall time
 # saved). auto (default) takes the least busy CPU of those allowed, K that CPU, none no pinning
 # (always none with --threads > 1).
+# Exit status: 0 success; otherwise that of the program that failed first (README, "Exit
+# codes": 1 run-time failure, 2 input error, 3 peer failure), 2 for a wrong command line.
 set -uo pipefail
 
-usage() { sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+# The header above, up to its first line that is not a comment.
+usage() { awk 'NR > 1 && !/^#/ { exit } NR > 1 { sub(/^# ?/, ""); print }' "$0"; exit "${1:-2}"; }
 [ $# -ge 1 ] || usage
+case $1 in -h|--help) usage 0 ;; esac
 case_file=$1; shift
 [ -f "$case_file" ] || { echo "run_coupled: case file '$case_file' not found" >&2; exit 2; }
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -48,7 +53,7 @@ while [ $# -gt 0 ]; do
     --restart) restart=(--restart); shift ;;
     --cpu) cpu=$2; shift 2 ;;
     --) shift; extra=("$@"); break ;;
-    -h|--help) usage ;;
+    -h|--help) usage 0 ;;
     *) echo "run_coupled: unknown option '$1'" >&2; usage ;;
   esac
 done

@@ -5,6 +5,8 @@
 #
 #   scripts/sanitize.sh [CTEST ARGS]     SANITIZE_BUILD_DIR=build-asan  SANITIZE=address,undefined
 set -euo pipefail
+case "${1:-}" in -h|--help)  # the header above is the usage
+  awk 'NR > 1 && !/^#/ { exit } NR > 1 { sub(/^# ?/, ""); print }' "$0"; exit 0 ;; esac
 cd "$(dirname "$0")/.."
 BUILD_DIR=${SANITIZE_BUILD_DIR:-build-asan}
 if [ ! -f "$BUILD_DIR/build.ninja" ]; then

@@ -4,7 +4,7 @@
   scripts/validate_all.sh [--tier quick|full] [--case NAME ...] [--threads N] [--jobs J]
                           [--out DIR] [--set [CONFIG:]table.key=VALUE ...] [--update-baseline]
                           [--no-check] [--determinism | --no-determinism] [--docs-only]
-                          [--check-docs]
+                          [--check-docs] [--require-targets]
 
 quick (CI, a few minutes): the still tank, the dam break at Δp = 5 mm, the cantilever at 50 N,
 the elastic and the breaking gate to 0.1 s, each run twice: the two runs must give the same
@@ -13,12 +13,15 @@ cantilever at three loads and to failure, the still tank, the dam break and its 
 the elastic gate at Δp = 2 and 1 mm and with LAMMPS as the solid, the breaking gate to 0.3 s.
 
 Each case's script writes DIR/<case>/summary.json (and its plots); this writes DIR/results.json
-and DIR/REPORT.md, compares every figure with validation/baseline.json and fails (exit 1) naming
-case, figure, baseline, now and the tolerance. A full run also writes validation/results_full.json,
+and DIR/REPORT.md, compares every figure with validation/baseline.json and fails (exit 4) naming
+case, figure, baseline, now and the tolerance. A target missed is shown in the table (and fails
+the run with --require-targets); a case script exits 4 then, which is not a failed run. A full run also writes validation/results_full.json,
 VALIDATION.md and the README's validation table. --update-baseline takes this run's figures as
 the baseline (commit that on its own, saying why). --set perturbs a parameter in every config
 that has it (or in CONFIG.toml only): such a run never updates the baseline or the documents.
-Exit: 0 all identical and within tolerance, 1 regression or non-determinism, 2 a run failed.
+Exit (README, "Exit codes"): 0 all identical and within tolerance, 1 a run failed, 2 a wrong
+command line or another validate_all holds the directory, 4 a regression or non-determinism
+(or, with --require-targets, a target missed).
 """
 import argparse
 import fcntl
@@ -32,6 +35,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from validation import cases as case_list  # noqa: E402
 from validation import harness, report  # noqa: E402
 from validation.cases import ROOT  # noqa: E402
+from validation.exit_codes import CHECK_FAILED, INPUT_ERROR, RUN_FAILURE, SUCCESS  # noqa: E402
 
 
 def parse_args(argv):
@@ -50,6 +54,9 @@ def parse_args(argv):
                     help="override a case-file key, e.g. solid.youngs_modulus=71e9")
     ap.add_argument("--update-baseline", action="store_true")
     ap.add_argument("--no-check", action="store_true", help="skip the regression check")
+    ap.add_argument("--require-targets", action="store_true",
+                    help="exit 4 also when a figure misses its target (by default a miss is "
+                         "reported in the table, and only regressions and failures fail)")
     det = ap.add_mutually_exclusive_group()
     det.add_argument("--determinism", dest="determinism", action="store_true", default=None,
                      help="run each case twice and compare (default for the quick tier)")
@@ -79,10 +86,16 @@ def write_docs(results: dict) -> None:
         f.write(report.replace_readme_table(readme, report.readme_table(results)))
 
 
+def die(message: str) -> None:
+    """A wrong command line or setup: the message, and the input-error exit code."""
+    print(message, file=sys.stderr)
+    sys.exit(INPUT_ERROR)
+
+
 def check_docs() -> int:
     if not os.path.exists(report.RESULTS_FULL):
         print(f"validate_all: {report.RESULTS_FULL} missing")
-        return 1
+        return INPUT_ERROR
     results = json.load(open(report.RESULTS_FULL))
     bad = []
     if open(report.VALIDATION_MD).read() != report.validation_md(results) + "\n":
@@ -93,7 +106,7 @@ def check_docs() -> int:
     for b in bad:
         print(f"validate_all: {b} is not what validation/results_full.json gives: run "
               "scripts/validate_all.sh --docs-only (figures are never typed by hand)")
-    return 1 if bad else 0
+    return CHECK_FAILED if bad else SUCCESS
 
 
 def hold_lock(path: str, what: str):
@@ -106,7 +119,7 @@ def hold_lock(path: str, what: str):
         holder = f.read().strip() or "another process"
         print(f"validate_all: another validate_all is running {what} ({holder}); wait for it "
               "to finish, or give this run its own --out", file=sys.stderr)
-        sys.exit(2)
+        sys.exit(INPUT_ERROR)
     f.seek(0)
     f.truncate()
     f.write(f"pid {os.getpid()}, started {time.strftime('%H:%M:%S')}\n")
@@ -125,8 +138,11 @@ def main(argv=None) -> int:
         return 0
     for exe in ("coupler/coupler", "fluid_sph/fluid_sph", "solid_dem/solid_dem"):
         if not os.access(os.path.join(a.build, exe), os.X_OK):
-            sys.exit(f"validate_all: {os.path.join(a.build, exe)} not built (scripts/build.sh)")
-    chosen = case_list.cases(a.tier, a.case)
+            die(f"validate_all: {os.path.join(a.build, exe)} not built (scripts/build.sh)")
+    try:
+        chosen = case_list.cases(a.tier, a.case)
+    except SystemExit as e:  # an unknown case name, with the known ones
+        die(str(e))
     out = os.path.abspath(a.out or os.path.join(ROOT, "runs", "validation", a.tier))
     os.makedirs(out, exist_ok=True)
     # Two runs into one directory would delete and overwrite each other's runs; two runs that
@@ -142,7 +158,7 @@ def main(argv=None) -> int:
         try:
             harness.prepare_configs(c, os.path.join(config_root, c.name), overrides)
         except ValueError as e:
-            sys.exit(f"validate_all: {e}")
+            die(f"validate_all: {e}")
     meta = harness.machine_meta(a.threads, a.jobs, a.build, a.tier)
     if a.set:
         meta["overrides"] = a.set
@@ -168,8 +184,8 @@ def main(argv=None) -> int:
                  "status": "ok", "determinism": "not checked", "baseline": "not checked",
                  "figures": {}}
         results["cases"].append(entry)
-        if main_job.rc != 0 or (rep and rep.rc != 0):
-            bad = main_job if main_job.rc != 0 else rep
+        if not harness.completed(main_job.rc) or (rep and not harness.completed(rep.rc)):
+            bad = main_job if not harness.completed(main_job.rc) else rep
             entry["status"] = f"run failed (exit {bad.rc}, {bad.log})"
             failed.append(f"{c.id}: the run failed (exit {bad.rc}); its log: {bad.log}")
             continue
@@ -231,7 +247,12 @@ def main(argv=None) -> int:
     print(f"validate_all: {len(chosen)} case(s) in {meta['wall_s']:.0f} s; "
           f"{len(failed)} failed, {len(nondet)} non-deterministic figure(s), "
           f"{len(regress)} regression(s); report {os.path.join(out, 'REPORT.md')}")
-    return 2 if failed else 1 if (regress or nondet) else 0
+    missed = sum(1 for c in results["cases"] for f in c["figures"].values() if f["met"] is False)
+    if missed:
+        print(f"validate_all: {missed} figure(s) miss their target (table above; "
+              f"{'this fails the run: --require-targets' if a.require_targets else 'reported, not a failure without --require-targets'})")
+    return (RUN_FAILURE if failed else CHECK_FAILED if (regress or nondet)
+            or (a.require_targets and missed) else SUCCESS)
 
 
 def print_table(results: dict) -> None:

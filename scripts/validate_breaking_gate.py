@@ -22,6 +22,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 import numpy as np  # noqa: E402
+from validation.targets import finish_case  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 MODES = {0: "none", 1: "tension", 2: "shear"}
@@ -261,6 +262,7 @@ def main():
         vmax = max(vmax, float(np.percentile(np.abs(so[kb][3]["sigma22"]), 99)))
     snapshots(fl, so, times, os.path.join(a.out, "gate_snapshots.png"), vmax)
     print(f"summary.json, broken_bonds.png and gate_snapshots.png in {a.out}")
+    finish_case("validate_breaking_gate", "breaking_gate", summary)
 
 
 if __name__ == "__main__":

@@ -18,6 +18,8 @@ import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
 
+from validation.targets import finish_case
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 # Table 1
@@ -268,6 +270,7 @@ def main():
     with open(os.path.join(args.out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=2)
     print(f"\nwrote {os.path.join(args.out, 'summary.json')} (total wall {summary['wall_s']:.0f} s)")
+    finish_case("validate_cantilever", "cantilever", summary)
 
 
 if __name__ == "__main__":

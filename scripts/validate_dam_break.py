@@ -25,6 +25,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from plot_fluid_common import ROOT, Frames, run_case
+from validation.targets import finish_case
 
 REF_DIR = os.path.join(ROOT, "validation", "reference", "dam_break")
 VARIANTS = [("dam_break", "dp 0.005, h 1.25dp (default)"),
@@ -139,6 +140,7 @@ def main():
     fig.colorbar(sc, ax=axes, shrink=0.6, label="speed [m/s]")
     fig.savefig(os.path.join(a.out, "snapshots_fig13.png"), dpi=130)
     print(f"\nwrote {a.out}/summary.json, front.png, snapshots_fig13.png")
+    finish_case("validate_dam_break", "dam_break", summary)
 
 
 if __name__ == "__main__":

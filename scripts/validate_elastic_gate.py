@@ -25,6 +25,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from validation.targets import finish_case  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 REF = os.path.join(ROOT, "validation", "reference", "elastic_gate")
@@ -202,6 +203,11 @@ def main():
                    compare_until_s=T_COMPARE, tip_particles=ntip, **split)
     with open(os.path.join(a.out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=1)
+    # The targets are about the whole 0-0.4 s of the experiment; a shorter run (the quick
+    # tier's 0.1 s) is compared for what it covers, but not judged.
+    judged = t[-1] >= T_COMPARE - 1e-9
+    if not judged:
+        print(f"targets not judged: the run ends at {t[-1]:.3f} s, before {T_COMPARE} s")
 
     fig, axs = plt.subplots(1, 2, figsize=(11, 4))
     for ax, sim, et, ev, at, av, lab in ((axs[0], dx, ex_t, ex_x, an_xt, an_x, "x"),
@@ -221,6 +227,7 @@ def main():
     if a.compare:
         compare(a, (t, dx, dy), (ex_t, ex_x, ey_t, ey_y))
     print(f"summary.json and PNGs in {a.out}")
+    finish_case("validate_elastic_gate", "elastic_gate", summary, judged)
 
 
 def label_of(run_dir):

@@ -24,6 +24,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from plot_fluid_common import ROOT, Frames, run_case
+from validation.targets import finish_case
 
 CASES = [("wendland", "still_tank"), ("cubic_spline", "still_tank_cubic")]
 DEPTHS = [0.1, 0.25, 0.5, 0.75, 0.9]  # fractions of H below the initial surface
@@ -142,6 +143,7 @@ def main():
             ax.tick_params(labelsize=6)
     fig.tight_layout(), fig.savefig(os.path.join(a.out, "particles_fig10.png"), dpi=120)
     print(f"\nwrote {a.out}/summary.json, pressure_vs_depth.png, particles_fig10.png")
+    finish_case("validate_still_tank", "still_tank", summary)
 
 
 if __name__ == "__main__":

@@ -19,6 +19,7 @@ from typing import Dict, List, Optional, Tuple
 from .cases import ROOT, Case, RunContext
 from .figures import Tolerance, evaluate, fmt
 from . import toml_edit
+from .exit_codes import CHECK_FAILED, SUCCESS
 
 BASELINE = os.path.join(ROOT, "validation", "baseline.json")
 
@@ -98,6 +99,17 @@ def run_jobs(jobs: List[Job], threads: int, slots: int, build: str, config_root:
             f.result()
 
 
+def completed(rc: Optional[int]) -> bool:
+    """A case script that ran to its end: every target met (0), or some missed (CHECK_FAILED,
+    which the figures' verdicts then show); anything else is a failed run."""
+    return rc in (SUCCESS, CHECK_FAILED)
+
+
+def verdict(rc: Optional[int]) -> str:
+    return ("ok" if rc == SUCCESS else "ok, target(s) missed" if rc == CHECK_FAILED
+            else f"FAILED (exit {rc})")
+
+
 def run_one(job: Job, threads: int, cpu: Optional[int], build: str, config_root: str,
             timeout_s: float, verbose: bool) -> None:
     if os.path.isdir(job.out):
@@ -125,9 +137,8 @@ def run_one(job: Job, threads: int, cpu: Optional[int], build: str, config_root:
             job.rc = 124
             log.write(f"\nvalidate_all: killed after {timeout_s:.0f} s\n")
     job.wall_s = time.time() - t0
-    print(f"  done  {tag}: {'ok' if job.rc == 0 else f'FAILED (exit {job.rc})'} in "
-          f"{job.wall_s:.0f} s", flush=True)
-    if job.rc != 0 or verbose:
+    print(f"  done  {tag}: {verdict(job.rc)} in {job.wall_s:.0f} s", flush=True)
+    if not completed(job.rc) or verbose:
         tail = open(job.log, errors="replace").read()[-3000:]
         print("\n".join("    | " + ln for ln in tail.splitlines()[-30:]), flush=True)
 

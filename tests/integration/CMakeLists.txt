@@ -30,3 +30,12 @@ add_test(NAME integration.blowup
 set_tests_properties(integration.blowup PROPERTIES
   ENVIRONMENT "SPHDEM_BUILD=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1"
   TIMEOUT 300 LABELS integration)
+
+# Command lines: --help of every program and script, --version of every program, exit 2 for a
+# wrong command line.
+add_test(NAME integration.command_lines
+         COMMAND /usr/bin/python3 -m unittest -v test_command_lines
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(integration.command_lines PROPERTIES
+  ENVIRONMENT "SPHDEM_BUILD=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1"
+  TIMEOUT 300 LABELS integration)

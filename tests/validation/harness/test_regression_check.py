@@ -31,7 +31,7 @@ class RegressionCheckTest(unittest.TestCase):
 
             rc, out = validate(os.path.join(d, "stiffer"), "--set",
                                "elastic_gate:solid.youngs_modulus=10.2e6")
-            self.assertEqual(rc, 1, out)
+            self.assertEqual(rc, 4, out)  # CHECK_FAILED (README, exit codes)
             m = re.search(r"REGRESSION quick/elastic_gate: x_end_mm \(.*\) baseline (\S+) now "
                           r"(\S+) mm — allowed ±0.05", out)
             self.assertIsNotNone(m, out)
