@@ -50,6 +50,7 @@ find_package(spdlog REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Protobuf REQUIRED)
 find_package(cppzmq REQUIRED)
+include(GNUInstallDirs)
 
 add_subdirectory(common)
 add_subdirectory(proto)
@@ -70,3 +71,6 @@ add_subdirectory(python)
 if(SPHDEM_FUZZ)
   add_subdirectory(fuzz)
 endif()
+# cmake --install: the programs, and the participant library with a CMake package
+# (find_package(sphdem_coupling)) for another code to link.
+include(cmake/Install.cmake)

@@ -5,7 +5,10 @@ add_library(sphdem_participant
   participant/InterfaceWire.cpp
   participant/Messages.cpp
   participant/Participant.cpp)
-target_include_directories(sphdem_participant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/participant)
+# Installed, its headers sit in include/sphdem_coupling (cmake/Install.cmake).
+target_include_directories(sphdem_participant PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/participant>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/sphdem_coupling>)
 target_link_libraries(sphdem_participant PUBLIC sphdem_proto PRIVATE cppzmq)
 # The checked copies of the interface arrays also compiled for AVX2, picked at run time
 # (InterfaceData.cpp; GCC/Clang target_clones on x86-64, unless -march=native does it anyway).

@@ -42,13 +42,15 @@ set(test_env
     "PYTHONDONTWRITEBYTECODE=1")
 # Each suite is a unittest module run by Debian's python; every wait inside has its own
 # deadline, and the TIMEOUT here is the last guard against a hang.
-foreach(suite test_case test_interface test_lifecycle test_coupler_integration)
+foreach(suite test_case test_interface test_lifecycle test_coupler_integration test_packaging)
   add_test(NAME python.${suite}
            COMMAND ${SPHDEM_PYTHON} -m unittest -v tests.${suite}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(python.${suite} PROPERTIES ENVIRONMENT "${test_env}" TIMEOUT 60
                        LABELS python)
 endforeach()
+# A venv and a pip build: slower than the others on a loaded 2-core machine.
+set_tests_properties(python.test_packaging PROPERTIES TIMEOUT 240)
 
 # The LAMMPS solid (solid_lammps/, a Python participant too): its [solid] checks, its lattice and
 # a 10-window coupled run through the real coupler. The engine and coupled parts are skipped where

@@ -12,5 +12,6 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libeigen3-dev libzmq3-dev cppzmq-dev protobuf-compiler libprotobuf-dev \
   libhdf5-dev libgtest-dev libgmock-dev libtomlplusplus-dev libcli11-dev libspdlog-dev libfmt-dev \
   python3 python3-numpy python3-h5py python3-matplotlib python3-zmq python3-protobuf \
+  python3-venv python3-pip python3-setuptools python3-wheel \
   lammps python3-lammps \
   clang libclang-rt-14-dev libomp-14-dev  # scripts/fuzz.sh: libFuzzer, sanitizers, OpenMP for clang

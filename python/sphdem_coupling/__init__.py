@@ -7,6 +7,8 @@ from .errors import CaseError, CouplingError, PeerError
 from .interface import InterfaceForces, InterfaceState
 from .participant import Participant, Timing
 
+__version__ = "0.1.0"  # the project's one version (CMakeLists.txt; tests check they agree)
+
 __all__ = ["Participant", "Timing", "InterfaceState", "InterfaceForces", "CouplingError",
            "PeerError", "CaseError", "case_hash", "hash_text", "load_case", "coupling_settings",
            "participant_options", "resolve_endpoint", "CouplingSettings"]

@@ -3,8 +3,10 @@
 
 Where it is looked for, in order:
   1. the directory in the environment variable SPHDEM_PROTO_PYTHON;
-  2. `import coupling_pb2` from sys.path (e.g. PYTHONPATH=<build>/python/generated);
-  3. <checkout>/build*/python/generated, the most recently generated one.
+  2. the copy inside this package, sphdem_coupling/coupling_pb2.py, which `pip install python/`
+     generates (setup.py);
+  3. `import coupling_pb2` from sys.path (e.g. PYTHONPATH=<build>/python/generated);
+  4. <checkout>/build*/python/generated, the most recently generated one.
 A copy older than proto/coupling.proto is refused, so a stale build cannot speak an old protocol.
 """
 from __future__ import annotations
@@ -44,6 +46,8 @@ def load():
     directory = os.environ.get("SPHDEM_PROTO_PYTHON")
     if directory:
         module = _load_from(directory)
+    elif os.path.isfile(os.path.join(_HERE, "coupling_pb2.py")):  # installed by pip
+        module = _load_from(_HERE)
     else:
         try:
             module = importlib.import_module("coupling_pb2")
