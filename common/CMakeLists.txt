@@ -5,6 +5,7 @@ add_library(sphdem_common
   config/CaseFile.cpp
   config/CaseSettings.cpp
   config/CouplingSettings.cpp
+  config/RunDirectory.cpp
   checkpoint/StateArchive.cpp
   output/SeriesWriter.cpp
   output/FrameWriter.cpp

@@ -11,9 +11,11 @@
 #include "coupler/adapter/ExitCodeFor.hpp"
 #include "common/Log.hpp"
 #include "common/Progress.hpp"
+#include "common/config/CaseCheck.hpp"
 #include "common/config/CaseFile.hpp"
 #include "common/config/CaseSettings.hpp"
 #include "common/config/CouplingSettings.hpp"
+#include "common/config/RunDirectory.hpp"
 
 using namespace sphdem;
 
@@ -23,7 +25,7 @@ int main(int argc, char** argv) {
   std::string casePath, outDir, logLevel = "info";
   bool reference = false;
   std::string replayPath, replayFor;
-  bool warnOnly = false, restart = false;
+  bool warnOnly = false, restart = false, check = false;
   double tolerance = 0, timeoutOverride = 0, connectTimeoutOverride = 0;
   app.add_option("case", casePath, "Case file (TOML) with [case], [coupling], [output]");
   app.add_option("--out", outDir, "Run directory (overrides [output] directory)");
@@ -39,6 +41,9 @@ int main(int argc, char** argv) {
   app.add_option("--tolerance", tolerance,
                  "With --replay: relative tolerance of the comparison (default 0: bitwise)")
       ->check(CLI::NonNegativeNumber);
+  app.add_flag("--check", check,
+               "Check the case's [case], [coupling] and [output], the run directory and the "
+               "endpoint, print the window schedule, and exit; writes nothing");
   app.add_flag("--restart", restart,
                "Continue the run in --out from its latest checkpoint (run directory's "
                "checkpoints/latest; needs [coupling] checkpoint_interval)");
@@ -75,6 +80,19 @@ int main(int argc, char** argv) {
     if (connectTimeoutOverride > 0) coupling.connectTimeout = connectTimeoutOverride;
     if (replayPath.empty() != replayFor.empty())
       throw UserError("coupler: --replay RECORD.h5 and --for solid|fluid go together");
+    if (check) {
+      const std::string dir = config::checkRunDirectory(output, caseSettings, outDir);
+      const std::string endpoint = config::resolveEndpoint(coupling, dir);
+      config::checkEndpointSyntax(endpoint, casePath + ": [coupling] endpoint");
+      if (!(coupling.heartbeatInterval < coupling.timeout))
+        throw ConfigError(casePath + ": [coupling] heartbeat_interval must be less than timeout");
+      const double windows = config::stepsTo(caseSettings.endTime, coupling.window);
+      std::printf("coupler: %s is valid: %.0f windows of %g s (scheme %s) to %g s, endpoint %s, "
+                  "run directory %s, timeout %g s\ncheck: program=coupler windows=%.0f\n",
+                  casePath.c_str(), windows, coupling.window, coupling.scheme.c_str(),
+                  caseSettings.endTime, endpoint.c_str(), dir.c_str(), coupling.timeout, windows);
+      return kSuccess;
+    }
     std::string runDir = config::prepareRunDirectory(output, caseSettings, outDir);
     setupLogging("coupler", logLevel,
                  runDir + (replayPath.empty() ? "/coupler.log" : "/replay.log"));

@@ -12,6 +12,7 @@
 #include "common/ExitCodes.hpp"
 #include "coupler/adapter/ExitCodeFor.hpp"
 #include "common/Log.hpp"
+#include "fluid_sph/CaseCheck.hpp"
 #include "fluid_sph/CoupledRun.hpp"
 #include "fluid_sph/FluidRun.hpp"
 
@@ -20,7 +21,7 @@ int main(int argc, char** argv) {
   std::string casePath, logLevel = "info";
   sphdem::fluid::RunOptions options;
   int threads = 0;
-  bool reference = false, coupled = false;
+  bool reference = false, coupled = false, check = false;
   app.add_option("case", casePath, "Case file (TOML)");
   app.add_option("--out", options.outDir, "Run directory (overrides [output] directory)");
   app.add_option("--threads", threads, "OpenMP threads (default: all)")->check(CLI::NonNegativeNumber);
@@ -29,6 +30,9 @@ int main(int argc, char** argv) {
   app.add_flag("--config-reference", reference, "Print the case-file reference and exit");
   app.add_flag("--coupled", coupled,
                "Run as the fluid participant of a coupled run ([coupling] names the coupler)");
+  app.add_flag("--check", check,
+               "Check the case (with --coupled: its [coupling] too) and the run directory, print "
+               "the particle count and an estimate of memory and run time, and exit; writes nothing");
   if (auto rc = sphdem::parseCommandLine(app, argc, argv, "fluid_sph")) return *rc;
   try {
     if (reference) {
@@ -36,7 +40,11 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (casePath.empty()) throw sphdem::UserError("no case file given (fluid_sph CASE.toml)");
-    sphdem::setupLogging("fluid_sph", logLevel);
+    sphdem::setupLogging("fluid_sph", logLevel);  // stderr: --check's answer is on stdout
+    if (check) {
+      std::cout << sphdem::fluid::checkCase(casePath, options, coupled);
+      return sphdem::kSuccess;
+    }
     if (threads > 0) omp_set_num_threads(threads);
     spdlog::info("{} OpenMP thread(s)", omp_get_max_threads());
     auto r = coupled ? sphdem::fluid::runCoupled(casePath, options)

@@ -3,14 +3,19 @@
 #
 #   scripts/run_coupled.sh CASE.toml [--out DIR] [--threads N] [--build DIR] [--restart]
 #       [--cpu auto|none|K] [--debug solid|fluid [--debugger "gdb --args"]]
-#       [--manual solid|fluid] [-- extra args]
+#       [--manual solid|fluid] [--check] [-- extra args]
 #
 # Each program writes its log to DIR/<program>.log and its terminal output to DIR/<name>.out
 # (coupler.out, fluid.out, solid.out; DIR defaults to runs/<case file name>). The
-# coupler's progress is shown while it runs. If any of the three exits non-zero the others are
+# coupler's progress is shown while it runs. If any of the three exits non-zero the others
 # stop by themselves (each names the dead or failed peer in its log; they are killed only if
 # still running $SPHDEM_STOP_GRACE s later, default 10), the failing one is named with the tail
 # of its log, and the script exits non-zero. DIR/pids lists the three process ids.
+# [coupling] fluid_program and solid_program pick the sides: fluid_sph, solid_dem, lammps, or
+# any command line (another code), with {case}, {out}, {threads} and {endpoint} replaced; such a
+# side runs with the case's deadlines, like ours.
+# --check checks the whole case (each program's sections, the run directory, the endpoint, the
+# programs named) and estimates memory and run time; it starts and writes nothing.
 # --restart continues the run in DIR from its latest checkpoint ([coupling] checkpoint_interval);
 # the frames and records written after that checkpoint are replaced.
 # --debug SIDE runs that side under the debugger in the foreground, the others in the
@@ -40,6 +45,7 @@ extra=()
 debug_side=""
 manual_side=""
 restart=()
+check=0
 cpu=auto
 debugger="gdb --args"
 while [ $# -gt 0 ]; do
@@ -52,6 +58,7 @@ while [ $# -gt 0 ]; do
     --debugger) debugger=$2; shift 2 ;;
     --restart) restart=(--restart); shift ;;
     --cpu) cpu=$2; shift 2 ;;
+    --check) check=1; shift ;;
     --) shift; extra=("$@"); break ;;
     -h|--help) usage 0 ;;
     *) echo "run_coupled: unknown option '$1'" >&2; usage ;;
@@ -61,13 +68,90 @@ for s in "$debug_side" "$manual_side"; do
   case $s in ""|solid|fluid) ;; *) echo "run_coupled: --debug/--manual take 'solid' or 'fluid', not '$s'" >&2; exit 2 ;; esac
 done
 [ -z "$debug_side" ] || [ -z "$manual_side" ] || { echo "run_coupled: --debug and --manual exclude each other" >&2; exit 2; }
-# [coupling] solid_program picks the solid: solid_dem, or LAMMPS through the Python participant.
-solid_program=$(/usr/bin/python3 -c 'import sys, tomllib
-print(tomllib.load(open(sys.argv[1], "rb")).get("coupling", {}).get("solid_program", "solid_dem"))' \
-  "$case_file") || { echo "run_coupled: cannot read [coupling] of '$case_file'" >&2; exit 2; }
+# [coupling] fluid_program / solid_program: fluid_sph, solid_dem, lammps (the LAMMPS solid
+# through the Python participant), or any command line, {case} {out} {threads} {endpoint}
+# replaced. program_words KEY DEFAULT CASE prints its words, NUL-separated; a bad value exits 2.
+program_words() {
+  /usr/bin/python3 - "$3" "$1" "$2" "$out" "$threads" <<'PY'
+import os, shlex, sys, tomllib
+path, key, default, out, threads = sys.argv[1:]
+try:
+    with open(path, "rb") as f:
+        coupling = tomllib.load(f).get("coupling", {})
+except (OSError, tomllib.TOMLDecodeError) as e:
+    sys.exit(f"run_coupled: cannot read [coupling] of '{path}': {e}")
+value = coupling.get(key, default)
+try:
+    words = shlex.split(value) if isinstance(value, str) else []
+except ValueError as e:
+    sys.exit(f"run_coupled: {path}: [coupling] {key} = {value!r}: {e}")
+if not words:
+    sys.exit(f"run_coupled: {path}: [coupling] {key} = {value!r}: give a program name or a "
+             "command line")
+ep = coupling.get("endpoint", "ipc")
+endpoint = "ipc://" + os.path.abspath(os.path.join(out, "coupler.ipc")) if ep == "ipc" else ep
+for k, v in {"{case}": path, "{out}": out, "{threads}": threads, "{endpoint}": endpoint}.items():
+    words = [w.replace(k, v) for w in words]
+sys.stdout.write("\0".join(words))
+PY
+}
+words_file=$(mktemp) || exit 2
+read_program() {  # read_program ARRAY KEY DEFAULT: the words into ARRAY, or exit 2
+  program_words "$2" "$3" "$case_file" >"$words_file" || { rm -f "$words_file"; exit 2; }
+  mapfile -d '' -t "$1" <"$words_file"
+}
+read_program fluid_words fluid_program fluid_sph
+read_program solid_words solid_program solid_dem
 for p in coupler/coupler fluid_sph/fluid_sph solid_dem/solid_dem; do
   [ -x "$build/$p" ] || { echo "run_coupled: $build/$p not built (run scripts/build.sh)" >&2; exit 2; }
 done
+if [ $check -eq 1 ]; then
+  # Each program checks its own sections (all three schemas), the run directory and the
+  # endpoint, and estimates its share; nothing is started, nothing written.
+  rm -f "$words_file"
+  status=0
+  report=()
+  check_one() {  # check_one NAME COMMAND...: its answer, or its error and exit status
+    local name=$1 answer rc err
+    shift
+    err=$(mktemp)
+    answer=$("$@" --check 2>"$err"); rc=$?
+    if [ $rc -ne 0 ]; then
+      echo "run_coupled: the $name check failed (exit $rc):" >&2
+      grep -v '^\s*$' "$err" | tail -3 >&2
+      [ $status -ne 0 ] || status=$rc
+    else
+      printf '%s\n' "$answer" | grep -v '^check:'
+      report+=("$(printf '%s\n' "$answer" | grep '^check:')")
+    fi
+    rm -f "$err"
+  }
+  check_one coupler "$build/coupler/coupler" "$case_file" --out "$out"
+  if [ "${fluid_words[*]}" = fluid_sph ]; then
+    check_one fluid "$build/fluid_sph/fluid_sph" "$case_file" --coupled --out "$out"
+  elif ! command -v "${fluid_words[0]}" >/dev/null; then
+    echo "run_coupled: [coupling] fluid_program: '${fluid_words[0]}' is not a program on PATH" >&2; status=2
+  else
+    echo "fluid: ${fluid_words[*]} (another code: not checked beyond finding it)"
+  fi
+  if [ "${solid_words[*]}" = solid_dem ]; then
+    check_one solid "$build/solid_dem/solid_dem" "$case_file" --coupled --out "$out"
+  elif [ "${solid_words[*]}" = lammps ]; then
+    echo "solid: LAMMPS (solid_lammps/lammps_solid.py; its [solid] is checked when it starts)"
+  elif ! command -v "${solid_words[0]}" >/dev/null; then
+    echo "run_coupled: [coupling] solid_program: '${solid_words[0]}' is not a program on PATH" >&2; status=2
+  else
+    echo "solid: ${solid_words[*]} (another code: not checked beyond finding it)"
+  fi
+  if [ $status -eq 0 ]; then
+    # Serial explicit: one side at a time, so the run takes the sum of both sides' compute.
+    printf '%s\n' "${report[@]}" | awk '{ for (i = 2; i <= NF; ++i) { split($i, kv, "=");
+        if (kv[1] == "memory_mb") mb += kv[2]; if (kv[1] == "time_s") s += kv[2] } }
+      END { printf "run_coupled: the case is valid; estimate %.0f MB, %.0f s of compute on one " \
+            "thread a side, plus the coupling (nothing was started or written)\n", mb, s }'
+  fi
+  exit $status
+fi
 mkdir -p "$out" || { echo "run_coupled: cannot create run directory '$out'" >&2; exit 2; }
 rm -f "$out/coupler.ipc"
 cp "$case_file" "$out/case.toml"
@@ -191,12 +275,22 @@ if [ ${#restart[@]} -gt 0 ] && [ ! -f "$out/checkpoints/latest" ]; then
   exit 2
 fi
 start coupler "$build/coupler/coupler" "$case_file" --out "$out" "${restart[@]}" "${extra[@]}"
-start fluid "$build/fluid_sph/fluid_sph" "$case_file" --coupled --out "$out" --threads "$threads" "${extra[@]}"
-if [ "$solid_program" = lammps ]; then
+# With --debug/--manual, case_file is now the copy with long deadlines: read the programs again.
+read_program fluid_words fluid_program fluid_sph
+read_program solid_words solid_program solid_dem
+rm -f "$words_file"
+if [ "${fluid_words[*]}" = fluid_sph ]; then
+  start fluid "$build/fluid_sph/fluid_sph" "$case_file" --coupled --out "$out" --threads "$threads" "${extra[@]}"
+else  # another code: its own command line, the case's deadlines
+  start fluid "${fluid_words[@]}"
+fi
+if [ "${solid_words[*]}" = lammps ]; then
   start solid env SPHDEM_PROTO_PYTHON="$build/python/generated" /usr/bin/python3 \
     "$root/solid_lammps/lammps_solid.py" "$case_file" --coupled --out "$out" --threads "$threads"
-else
+elif [ "${solid_words[*]}" = solid_dem ]; then
   start solid "$build/solid_dem/solid_dem" "$case_file" --coupled --out "$out" --threads "$threads" "${extra[@]}"
+else
+  start solid "${solid_words[@]}"
 fi
 for n in coupler fluid solid; do echo "$n=${pid_of[$n]:-}"; done >"$out/pids"
 [ ${#pin[@]} -eq 0 ] || echo "run_coupled: the three share CPU $cpu (--cpu none: no pinning)"

@@ -7,7 +7,8 @@ add_library(solid_dem_lib
   solver/SolverCheckpoint.cpp
   solver/StandaloneRun.cpp
   output/SolidWriter.cpp
-  coupled/CoupledRun.cpp)
+  coupled/CoupledRun.cpp
+  CaseCheck.cpp)
 target_link_libraries(solid_dem_lib PUBLIC sphdem_common sphdem_case_participant OpenMP::OpenMP_CXX
                       spdlog::spdlog)
 

@@ -12,6 +12,7 @@
 #include "coupler/adapter/ExitCodeFor.hpp"
 #include "common/Log.hpp"
 #include "common/config/CaseFile.hpp"
+#include "solid_dem/CaseCheck.hpp"
 #include "solid_dem/config/SolidConfig.hpp"
 #include "solid_dem/coupled/CoupledRun.hpp"
 #include "solid_dem/solver/StandaloneRun.hpp"
@@ -20,7 +21,7 @@ int main(int argc, char** argv) {
   CLI::App app{"solid_dem: bonded DEM solid (Wu, Yang & Wright §2)"};
   std::string casePath, outDir, level = "info";
   int threads = 0;
-  bool reference = false, coupled = false;
+  bool reference = false, coupled = false, check = false;
   app.add_option("case", casePath, "Case file (TOML)");
   app.add_option("--out", outDir, "Run directory (overrides [output] directory)");
   app.add_option("--threads", threads, "OpenMP threads (0: default)")->check(CLI::NonNegativeNumber);
@@ -28,6 +29,9 @@ int main(int argc, char** argv) {
   app.add_flag("--config-reference", reference, "Print the Markdown reference of the case keys");
   app.add_flag("--coupled", coupled,
                "Run as the solid participant of a coupled run ([coupling] names the coupler)");
+  app.add_flag("--check", check,
+               "Check the case (with --coupled: its [coupling] too) and the run directory, print "
+               "the disc count and an estimate of memory and run time, and exit; writes nothing");
   if (auto rc = sphdem::parseCommandLine(app, argc, argv, "solid_dem")) return *rc;
   if (reference) {
     std::cout << sphdem::solid::configReference();
@@ -38,6 +42,10 @@ int main(int argc, char** argv) {
     if (casePath.empty()) throw sphdem::UserError("solid_dem: no case file given (see --help)");
     sphdem::config::CaseFile file(casePath);
     const auto c = sphdem::solid::loadSolidCase(file);
+    if (check) {
+      std::cout << sphdem::solid::checkCase(c, file, outDir, coupled);
+      return sphdem::kSuccess;
+    }
     if (coupled)
       sphdem::solid::runCoupled(c, file, {outDir, threads});
     else

@@ -25,11 +25,14 @@ void declare(Schema& s, CouplingSettings& c) {
       "none. scripts/run_coupled.sh --restart continues from the latest");
   s.boolean("record_messages", c.recordMessages).doc(
       "Record every interface message in coupling.h5 (for replay)");
-  s.choice("fluid_program", c.fluidProgram, {"fluid_sph"})
-      .doc("Program scripts/run_coupled.sh starts as the fluid participant");
-  s.choice("solid_program", c.solidProgram, {"solid_dem", "lammps"})
-      .doc("Program scripts/run_coupled.sh starts as the solid participant (lammps: "
-           "solid_lammps/lammps_solid.py)");
+  // Only scripts/run_coupled.sh reads these two; it checks them before starting anything.
+  s.string("fluid_program", c.fluidProgram)
+      .doc("What scripts/run_coupled.sh starts as the fluid participant: fluid_sph, or any "
+           "command line (words split as a shell does; {case}, {out}, {threads} and {endpoint} "
+           "replaced by the case file, run directory, thread count and coupler endpoint)");
+  s.string("solid_program", c.solidProgram)
+      .doc("What scripts/run_coupled.sh starts as the solid participant: solid_dem, lammps "
+           "(solid_lammps/lammps_solid.py), or any command line, as fluid_program");
 }
 
 std::string resolveEndpoint(const CouplingSettings& c, const std::string& runDirectory) {

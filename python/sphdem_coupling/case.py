@@ -78,8 +78,9 @@ class CouplingSettings:
     solid_program: str = "solid_dem"
 
 
-_COUPLING_CHOICES = {"scheme": ("serial_explicit",), "fluid_program": ("fluid_sph",),
-                     "solid_program": ("solid_dem", "lammps")}
+# fluid_program / solid_program: a program name or any command line (only run_coupled.sh
+# reads them).
+_COUPLING_CHOICES = {"scheme": ("serial_explicit",)}
 
 
 def _check_type(where: str, key: str, value: Any, default: Any) -> Any:

@@ -82,6 +82,65 @@ class CoupledStackTest(unittest.TestCase):
         self.assertIn("fluid FAILED", r.stderr)
         self.assertIn("unknown key 'particle_spacingg'", r.stderr)
 
+    def with_coupling(self, name, lines):
+        """gate_tiny.toml for 20 windows (0.8 ms), with `lines` added to [coupling]."""
+        path = os.path.join(self.dir, name)
+        with open(CASE) as f:
+            text = f.read()
+        text = text.replace("end_time = 0.004", "end_time = 0.0008", 1)
+        text = text.replace("[coupling]\n", "[coupling]\n" + lines, 1)
+        with open(path, "w") as f:
+            f.write(text)
+        return path
+
+    def test_a_third_party_solid_is_launched_from_its_command_line(self):
+        # [coupling] solid_program as any command line: here solid_dem behind a shell that says
+        # who it is, started with the case's own deadlines; {case}, {out}, {threads} replaced.
+        solid_dem = os.path.join(BUILD, "solid_dem", "solid_dem")
+        command = ("sh -c 'echo third-party solid: $*; exec \"$0\" \"$@\"' "
+                   f"{solid_dem} {{case}} --coupled --out {{out}} --threads {{threads}}")
+        case = self.with_coupling("third_party.toml", f"solid_program = '''{command}'''\n")
+        out = os.path.join(self.dir, "third_party")
+        r = launch(case, out)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        with open(os.path.join(out, "solid.out")) as f:
+            self.assertIn(f"third-party solid: {case} --coupled --out {out} --threads 1", f.read())
+        with h5py.File(os.path.join(out, "coupling.h5"), "r") as f:
+            self.assertEqual(len(f["windows"]["window"]), 20)
+
+    def test_an_empty_program_is_refused_before_anything_starts(self):
+        case = self.with_coupling("empty_program.toml", 'fluid_program = "  "\n')
+        out = os.path.join(self.dir, "empty_program")
+        r = launch(case, out, timeout=60)
+        self.assertEqual(r.returncode, 2, r.stdout + r.stderr)  # an input error
+        self.assertIn("[coupling] fluid_program = '  ': give a program name or a command line",
+                      r.stderr)
+        self.assertFalse(os.path.exists(os.path.join(out, "coupler.out")))
+    def test_check_validates_the_whole_case_and_starts_nothing(self):
+        out = os.path.join(self.dir, "checked")
+        r = process_group.run([os.path.join(ROOT, "scripts", "run_coupled.sh"), CASE, "--out", out,
+                               "--build", BUILD, "--check"], timeout=60)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        for who in ("coupler:", "fluid_sph:", "solid_dem:"):
+            self.assertIn(f"{who} {CASE} is valid", r.stdout)
+        self.assertIn("100 windows of 4e-05 s", r.stdout)
+        self.assertRegex(r.stdout, r"the case is valid; estimate \d+ MB, \d+ s of compute")
+        self.assertFalse(os.path.exists(out), "--check created the run directory")
+
+    def test_check_names_a_mistake_on_one_side_at_once(self):
+        # Without --check this is found only when the fluid starts, after the others wait.
+        bad = os.path.join(self.dir, "bad_check.toml")
+        with open(CASE) as f:
+            text = f.read().replace("[fluid]\n", "[fluid]\nparticle_spacingg = 1\n", 1)
+        with open(bad, "w") as f:
+            f.write(text)
+        r = process_group.run([os.path.join(ROOT, "scripts", "run_coupled.sh"), bad, "--out",
+                               os.path.join(self.dir, "bad_check"), "--build", BUILD, "--check"],
+                              timeout=60)
+        self.assertEqual(r.returncode, 2, r.stdout + r.stderr)  # an input error
+        self.assertIn("the fluid check failed (exit 2)", r.stderr)
+        self.assertIn("unknown key 'particle_spacingg'", r.stderr)
+        self.assertIn(f"solid_dem: {bad} is valid", r.stdout)  # the other sides still checked
 
 if __name__ == "__main__":
     unittest.main()

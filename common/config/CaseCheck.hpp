@@ -1,0 +1,46 @@
+#pragma once
+// What --check prints: the case is valid, and what its run would cost, estimated from the sizes
+// and the project's measured throughput (README, Benchmarks). One human line and one `check:`
+// line of key=value pairs that scripts/run_coupled.sh --check adds up.
+#include <cmath>
+#include <cstddef>
+#include <cstdio>
+#include <string>
+
+namespace sphdem::config {
+
+struct RunEstimate {
+  std::string program;          // "fluid_sph", "solid_dem", "coupler"
+  std::string casePath;
+  std::size_t particles = 0;
+  double timeStep = 0;          // s, at t = 0
+  double steps = 0;             // to end_time at that step
+  double bytesPerParticle = 0;  // measured (README, Benchmarks)
+  double particleStepsPerSecond = 0;  // one thread, measured on the project's 2-core VM
+  std::string detail;           // what else the program found worth saying
+
+  double memoryMB() const { return static_cast<double>(particles) * bytesPerParticle / 1e6; }
+  double seconds() const {
+    return particleStepsPerSecond > 0
+               ? static_cast<double>(particles) * steps / particleStepsPerSecond
+               : 0.0;
+  }
+  std::string text() const {
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "%s: %s is valid: %zu particles, dt = %.3g s, %.0f steps; about %.1f MB and "
+                  "%.0f s on one thread (%.3g particle-steps/s, ~%.0f B/particle measured)%s%s\n"
+                  "check: program=%s particles=%zu steps=%.0f memory_mb=%.1f time_s=%.1f\n",
+                  program.c_str(), casePath.c_str(), particles, timeStep, steps, memoryMB(),
+                  seconds(), particleStepsPerSecond, bytesPerParticle,
+                  detail.empty() ? "" : "; ", detail.c_str(), program.c_str(), particles, steps,
+                  memoryMB(), seconds());
+    return buf;
+  }
+};
+
+inline double stepsTo(double endTime, double dt) {
+  return dt > 0 ? std::ceil(endTime / dt - 1e-9) : 0.0;
+}
+
+}  // namespace sphdem::config

@@ -1,0 +1,45 @@
+#include "fluid_sph/CaseCheck.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "CaseParticipant.hpp"
+#include "common/config/CaseCheck.hpp"
+#include "common/config/RunDirectory.hpp"
+#include "fluid_sph/FluidSolver.hpp"
+
+namespace sphdem::fluid {
+
+// README, Benchmarks: the dam break at 20 k-1.3 M particles, one thread, 2-core AMD EPYC VM.
+constexpr double kParticleStepsPerSecond = 5.5e6;
+constexpr double kBytesPerParticle = 500;
+
+std::string checkCase(const std::string& path, const RunOptions& options, bool coupled) {
+  FluidCase fc = loadFluidCase(path);
+  if (options.endTime >= 0) fc.caseSettings.endTime = options.endTime;
+  const std::string dir = config::checkRunDirectory(fc.output, fc.caseSettings, options.outDir);
+  FluidSolver solver(fc.fluid, fc.caseSettings.gravity, path);
+  config::RunEstimate e;
+  e.program = "fluid_sph";
+  e.casePath = path;
+  e.particles = solver.particles().size();
+  e.timeStep = solver.stableTimeStep();
+  e.steps = config::stepsTo(fc.caseSettings.endTime, e.timeStep);
+  e.bytesPerParticle = kBytesPerParticle;
+  e.particleStepsPerSecond = kParticleStepsPerSecond;
+  e.detail = "run directory " + dir;
+  if (coupled) {
+    config::CouplingSettings s;
+    const auto o =
+        coupling::participantOptions(fc.file, coupling::Role::Fluid, "fluid_sph", dir, &s);
+    config::checkEndpointSyntax(o.endpoint, path + ": [coupling] endpoint");
+    // Coupled, the fluid ends each step at the window's end: ceil(window / dt) steps a window.
+    const double perWindow = std::max(1.0, std::ceil(s.window / e.timeStep - 1e-9));
+    e.steps = perWindow * config::stepsTo(fc.caseSettings.endTime, s.window);
+    e.detail += ", coupler at " + o.endpoint + ", " +
+                std::to_string(static_cast<long>(perWindow)) + " step(s) a window";
+  }
+  return e.text();
+}
+
+}  // namespace sphdem::fluid
