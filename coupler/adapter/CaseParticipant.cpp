@@ -1,5 +1,7 @@
 #include "CaseParticipant.hpp"
 
+#include <spdlog/spdlog.h>
+
 namespace sphdem::coupling {
 
 ParticipantOptions participantOptions(const config::CaseFile& file, Role role,
@@ -17,6 +19,7 @@ ParticipantOptions participantOptions(const config::CaseFile& file, Role role,
   o.timeoutSeconds = settings.timeout;
   o.connectTimeoutSeconds = settings.connectTimeout;
   o.program = name;
+  o.onWaiting = [](const std::string& what) { spdlog::info("{}", what); };
   if (settingsOut) *settingsOut = settings;
   return o;
 }

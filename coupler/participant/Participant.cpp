@@ -55,9 +55,29 @@ void Participant::receiveInto(void* out, int expectedBody, const char* what, dou
   const auto timeout =
       std::chrono::milliseconds(static_cast<long long>(std::llround(timeoutSeconds * 1000.0)));
   auto deadline = waitStart + timeout;
+  // The Welcome may be a long wait (the coupler, or the other side, not started yet): say so.
+  const bool report = expectedBody == v1::Envelope::kWelcome && options_.onWaiting &&
+                      options_.waitingReportSeconds > 0;
+  const auto reportEvery = std::chrono::milliseconds(
+      static_cast<long long>(std::llround(options_.waitingReportSeconds * 1000.0)));
+  auto nextReport = waitStart + reportEvery;
+  if (report)
+    options_.onWaiting("waiting for the coupler at " + channel_->endpoint() + " (up to " +
+                       formatSeconds(timeoutSeconds) + " s, [coupling] connect_timeout)");
   for (;;) {
     auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+    if (report && nextReport < deadline)
+      left = std::min(left, std::chrono::duration_cast<std::chrono::milliseconds>(
+                                nextReport - Clock::now()));
     auto r = channel_->receive(std::max(left, std::chrono::milliseconds(0)));
+    if (!r && report && Clock::now() < deadline) {
+      nextReport += reportEvery;
+      options_.onWaiting("still waiting for the coupler at " + channel_->endpoint() + ": " +
+                         formatSeconds(std::round(secondsSince(waitStart))) + " s of " +
+                         formatSeconds(timeoutSeconds) + " s (is it running, with this run "
+                         "directory or endpoint?)");
+      continue;
+    }
     if (!r)
       throw PeerError("Participant '" + options_.name + "': no " + what + " from the coupler at " +
                       channel_->endpoint() + " within " + formatSeconds(timeoutSeconds) +

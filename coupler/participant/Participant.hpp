@@ -21,6 +21,7 @@
 //   }
 //   p.finalize();
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -45,6 +46,11 @@ struct ParticipantOptions {
   /// This side can save and load checkpoints (isCheckpointDue()/checkpointWritten(),
   /// isRestart()/restartPath()); the coupler schedules them only if both sides can.
   bool supportsCheckpoints = false;
+  /// Told, while initialize() waits for the coupler's Welcome, what it waits for: at once, then
+  /// every `waitingReportSeconds` until the Welcome or the deadline (e.g. to log it, so a solver
+  /// started without its coupler does not sit silent for connect_timeout). Empty: not told.
+  std::function<void(const std::string&)> onWaiting;
+  double waitingReportSeconds = 5;
 };
 
 /// Compute and wait time, as measured by the participant.

@@ -78,6 +78,23 @@ class EndpointTest(unittest.TestCase):
             self.assertIn(os.path.join(run_dir, "coupler.ipc") + " does not exist: is the "
                           "coupler running, with the same run directory (--out)?", out)
 
+    def test_a_solver_waiting_for_its_coupler_says_so_at_once_and_every_5_s(self):
+        # Without a coupler a solver used to sit silent for all of connect_timeout.
+        with TempDir() as d:
+            run_dir = os.path.join(d, "run")
+            case = write_case(d, "connect_timeout = 6.0\n")
+            t0 = time.monotonic()
+            code, out = run("fluid", case, "--coupled", "--out", run_dir, directory=d, timeout=60)
+            assert_clean_exit(self, code, PEER_FAILURE, out)
+            self.assertGreaterEqual(time.monotonic() - t0, 6.0)
+            ipc = os.path.join(run_dir, "coupler.ipc")
+            first = out.find(f"waiting for the coupler at ipc://{ipc} (up to 6 s, [coupling] "
+                             "connect_timeout)")
+            again = out.find(f"still waiting for the coupler at ipc://{ipc}: 5 s of 6 s")
+            self.assertGreaterEqual(first, 0, out)
+            self.assertGreater(again, first, out)
+            self.assertEqual(out.count("still waiting for the coupler"), 1, out)
+
     def test_coupler_replaces_a_stale_ipc_file_and_runs(self):
         with TempDir() as d:
             run_dir = os.path.join(d, "run")
