@@ -210,8 +210,24 @@ def run(args) -> int:
     return 0
 
 
+# The exit codes of the README's table (common/ExitCodes.hpp).
+RUN_FAILURE, INPUT_ERROR, PEER_FAILURE = 1, 2, 3
+
+
+def project_version() -> str:
+    """The project's one version, from the checkout's CMakeLists.txt (this driver lives there)."""
+    import re
+    try:
+        with open(os.path.join(os.path.dirname(_HERE), "CMakeLists.txt")) as f:
+            m = re.search(r"project\(\w+ VERSION (\S+) ", f.read())
+        return m.group(1) if m else "unknown"
+    except OSError:
+        return "unknown"
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description="LAMMPS as the solid participant (elastic gate)")
+    ap.add_argument("--version", action="version", version=f"lammps_solid {project_version()}")
     ap.add_argument("case", nargs="?", help="case file (TOML) with [case] [coupling] [solid] [output]")
     ap.add_argument("--out", default="", help="run directory (overrides [output] directory)")
     ap.add_argument("--coupled", action="store_true",
@@ -229,15 +245,18 @@ def main(argv=None) -> int:
                         format="[%(asctime)s] [lammps_solid] [%(levelname)s] %(message)s")
     if not args.case:
         log.error("a case file is required (lammps_solid.py CASE.toml)")
-        return 2
+        return INPUT_ERROR
     try:
         return run(args)
     except (ConfigError, ValueError) as e:  # CaseError is a ValueError
         log.error("%s", e)
-        return 2
+        return INPUT_ERROR
     except Exception as e:  # CouplingError, PeerError, LAMMPS setup: named, non-zero
         log.error("%s: %s", type(e).__name__, e)
-        return 1
+        # sphdem_coupling is imported only once the run starts (its protocol code is generated
+        # at build time), so its errors are known here by name.
+        peer = any(c.__name__ == "CouplingError" for c in type(e).__mro__)
+        return PEER_FAILURE if peer else RUN_FAILURE
 
 
 if __name__ == "__main__":

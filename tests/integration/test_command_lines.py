@@ -48,6 +48,12 @@ class CommandLines(unittest.TestCase):
                 self.assertRegex(r.stdout.strip(),
                                  rf"^{name} {re.escape(version)}( \(git [0-9a-f]{{7,40}}(-dirty)?\))?$")
 
+    def test_the_lammps_driver_prints_the_same_version(self):
+        r = self.run_it(["/usr/bin/python3", os.path.join(ROOT, "solid_lammps", "lammps_solid.py"),
+                         "--version"])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(r.stdout.strip(), f"lammps_solid {project_version()}")
+
     def test_programs_refuse_a_wrong_command_line_with_exit_2(self):
         for name, rel in PROGRAMS.items():
             with self.subTest(program=name):
