@@ -24,7 +24,18 @@ target_link_libraries(sphdem_case_participant PUBLIC sphdem_participant sphdem_c
 
 # coupler_lib: the hub (handshake, window scheme, checks, exchange record).
 # Replay: the hub and one participant played from a record, to rerun the other side alone.
-add_library(coupler_lib hub/Coupler.cpp hub/Checkpoints.cpp hub/ExchangeRecord.cpp hub/Replay.cpp)
+add_library(coupler_lib
+  hub/CheckpointSchedule.cpp
+  hub/Checkpoints.cpp
+  hub/Coupler.cpp
+  hub/ExchangeRecord.cpp
+  hub/HubLink.cpp
+  hub/ParticipantTable.cpp
+  hub/Replay.cpp
+  hub/WindowRecord.cpp
+  hub/schemes/MessageChecks.cpp
+  hub/schemes/SchemeRegistry.cpp
+  hub/schemes/SerialExplicit.cpp)
 target_include_directories(coupler_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/hub)
 target_link_libraries(coupler_lib PUBLIC sphdem_participant sphdem_common
                       PRIVATE cppzmq ${HDF5_C_LIBRARIES})

@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "Coupler.hpp"
+#include "WindowRecord.hpp"
 
 namespace sphdem::output {
 class SeriesWriter;
@@ -21,6 +21,8 @@ class ExchangeRecord {
   void append(const WindowRecord& w, const InterfaceState& s, const InterfaceForces& f);
   /// Writes the rows kept in memory (output::SeriesWriter writes them in blocks).
   void flush();
+  /// Every message is kept in full (/messages), not only the per-window row.
+  bool recordsMessages() const { return recordMessages_; }
   void setAttribute(const std::string& name, double value);
   void setAttribute(const std::string& name, const std::string& value);
 

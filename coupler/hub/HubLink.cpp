@@ -1,0 +1,202 @@
+#include "HubLink.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <array>
+#include <chrono>
+#include <cmath>
+
+#include "Messages.hpp"
+#include "Protocol.hpp"
+
+namespace sphdem::coupling {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// What every receive after the handshake refuses: another protocol version, and an Error
+/// (the sender failed).
+void refuseVersionOrError(const Received& r) {
+  const auto& e = r.envelope;
+  if (e.protocol_version() != kProtocolVersion)
+    throw CouplingError("coupler: the " + printableId(r.from) + " sent protocol version " +
+                        std::to_string(e.protocol_version()) + ", expected " +
+                        std::to_string(kProtocolVersion));
+  if (e.body_case() == v1::Envelope::kError)
+    throw PeerError("coupler: the " + printableId(r.from) + " (" + e.error().participant() +
+                    ") failed: " + e.error().reason());
+}
+
+std::size_t slot(Role r) { return r == Role::Fluid ? 0 : 1; }
+
+}  // namespace
+
+std::chrono::milliseconds millis(double seconds) {
+  return std::chrono::milliseconds(static_cast<long long>(std::llround(seconds * 1000.0)));
+}
+
+HubLink::HubLink(std::unique_ptr<Channel> channel, const ParticipantTable& participants,
+                 double timeoutSeconds, double heartbeatSeconds)
+    : channel_(std::move(channel)), participants_(participants),
+      timeoutSeconds_(timeoutSeconds), heartbeatSeconds_(heartbeatSeconds) {}
+
+HubLink::~HubLink() = default;
+
+Received HubLink::receive(Role from, int body, std::string what) {
+  auto got = receive(std::vector<Expected>{{from, body, std::move(what)}});
+  return std::move(got.front());
+}
+
+std::vector<Received> HubLink::receive(const std::vector<Expected>& expected) {
+  std::vector<Received> got(expected.size());
+  std::vector<bool> done(expected.size(), false);
+  std::size_t left = expected.size();
+  const auto timeout = millis(timeoutSeconds_);
+  const auto slice = std::max(millis(heartbeatSeconds_), std::chrono::milliseconds(1));
+  // Each side's deadline runs from the start of the wait, reset by every message from it.
+  std::array<Clock::time_point, 2> deadline;
+  deadline.fill(Clock::now() + timeout);
+  // The next message due from `r` (index into `expected`), or expected.size() if none.
+  auto nextFrom = [&](Role r) {
+    for (std::size_t i = 0; i < expected.size(); ++i)
+      if (!done[i] && expected[i].from == r) return i;
+    return expected.size();
+  };
+  auto firstDue = [&] {
+    for (std::size_t i = 0; i < expected.size(); ++i)
+      if (!done[i]) return i;
+    return expected.size();
+  };
+  while (left > 0) {
+    // The side with a message due whose deadline comes first.
+    std::size_t late = expected.size();
+    for (Role r : ParticipantTable::kRoles) {
+      const std::size_t i = nextFrom(r);
+      if (i < expected.size() && (late == expected.size() ||
+                                  deadline[slot(r)] < deadline[slot(expected[late].from)]))
+        late = i;
+    }
+    const Role waitFor = expected[late].from;
+    auto until = std::chrono::duration_cast<std::chrono::milliseconds>(deadline[slot(waitFor)] -
+                                                                       Clock::now());
+    if (until.count() <= 0)
+      throw PeerError("coupler: no " + expected[late].what + " from the " + label(waitFor) +
+                      " and no heartbeat within " + formatSeconds(timeoutSeconds_) +
+                      " s: it is dead or hung");
+    // Wait in heartbeat slices; after each, tell both sides the coupler is alive: the one that
+    // waits for us, and the one we wait for, which looks for them (and for a Stop) once per
+    // heartbeat interval while it computes, so a dead coupler stops it within the timeout.
+    auto r = channel_->receive(std::min(until, slice));
+    if (channel_->secondsSinceSend() >= heartbeatSeconds_) heartbeatAll();
+    if (!r) continue;
+    refuseVersionOrError(*r);
+    const auto& e = r->envelope;
+    const auto role = participants_.roleOf(r->from);
+    const std::size_t i = role ? nextFrom(*role) : expected.size();
+    if (e.body_case() == v1::Envelope::kHeartbeat) {
+      if (i < expected.size()) deadline[slot(*role)] = Clock::now() + timeout;
+      continue;
+    }
+    if (i == expected.size()) {
+      const Expected& w = expected[firstDue()];
+      throw CouplingError("coupler: unexpected " + bodyName(e) + " from the " +
+                          printableId(r->from) + " while waiting for " + w.what + " from the " +
+                          roleName(w.from));
+    }
+    if (static_cast<int>(e.body_case()) != expected[i].body)
+      throw CouplingError("coupler: expected " + expected[i].what + " from the " +
+                          roleName(*role) + ", got " + bodyName(e) + " (messages out of order)");
+    if (e.body_case() == v1::Envelope::kGoodbye) departed_[slot(*role)] = true;
+    got[i] = std::move(*r);
+    done[i] = true;
+    --left;
+    deadline[slot(*role)] = Clock::now() + timeout;
+  }
+  return got;
+}
+
+void HubLink::heartbeatAll() {
+  for (const auto& p : participants_.rows())
+    if (p.connected && !departed_[slot(p.role)]) sendHeartbeat(p.role);
+}
+
+void HubLink::sendHeartbeat(Role to) {
+  v1::Envelope e;
+  e.mutable_heartbeat()->set_time(0.0);
+  try {
+    // A full queue means the peer is alive but busy (it reads once per heartbeat interval
+    // while it computes): this heartbeat is skipped, not taken for a death.
+    if (!channel_->send(e, roleName(to), /*dontWait=*/true))
+      spdlog::debug("heartbeat to the {} skipped: its queue is full", roleName(to));
+  } catch (const PeerError&) {
+    throw PeerError("coupler: lost the connection to the " + label(to) +
+                    ": it exited or was killed");
+  }
+}
+
+void HubLink::lostConnection(Role to, const PeerError& e) const {
+  throw PeerError("coupler: lost the connection to the " + label(to) +
+                  ": it exited or was killed (" + e.what() + ")");
+}
+
+bool HubLink::relay(Received& r, Role to, const RelayStamp& stamp) {
+  auto& e = r.envelope;
+  const bool senderSetLast = e.has_state() ? e.state().final_window() : e.forces().final_window();
+  const std::string peer = roleName(to);
+  try {
+    if (senderSetLast && !stamp.finalWindow) {  // only an encoding afresh can clear it (rare)
+      if (e.has_state()) {
+        BulkScalars s = scalarsOf(e.state());
+        s.finalWindow = false;
+        return channel_->sendState(s, r.stateView(), peer);
+      }
+      BulkScalars s = scalarsOf(e.forces());
+      s.finalWindow = false;
+      return channel_->sendForces(s, r.forcesView(), peer);
+    }
+    v1::Envelope changes;
+    if (stamp.finalWindow && e.has_state()) changes.mutable_state()->set_final_window(true);
+    if (stamp.finalWindow && e.has_forces()) changes.mutable_forces()->set_final_window(true);
+    return channel_->forward(r, changes, peer);
+  } catch (const PeerError& err) {
+    lostConnection(to, err);
+  }
+}
+
+bool HubLink::sendState(const BulkScalars& s, const InterfaceStateView& v, Role to) {
+  try {
+    return channel_->sendState(s, v, roleName(to));
+  } catch (const PeerError& err) {
+    lostConnection(to, err);
+  }
+}
+
+bool HubLink::sendForces(const BulkScalars& s, const InterfaceForcesView& v, Role to) {
+  try {
+    return channel_->sendForces(s, v, roleName(to));
+  } catch (const PeerError& err) {
+    lostConnection(to, err);
+  }
+}
+
+void HubLink::send(v1::Envelope& e, Role to) {
+  try {
+    channel_->send(e, roleName(to));
+  } catch (const PeerError& err) {
+    lostConnection(to, err);
+  }
+}
+
+void HubLink::stopAll(const std::string& reason) noexcept {
+  for (Role r : ParticipantTable::kRoles) {
+    try {
+      v1::Envelope e;
+      e.mutable_stop()->set_reason(reason);
+      channel_->send(e, roleName(r));
+    } catch (...) {
+      // The peer is gone already; nothing to tell it.
+    }
+  }
+}
+
+}  // namespace sphdem::coupling

@@ -1,0 +1,19 @@
+#pragma once
+// The hub's checks of a state or forces message, inside the frame it came in (a frame read
+// in place has its values checked later, as it is relayed or copied): the window, the shape,
+// and the values of one that protobuf parsed. Every scheme checks every message with these.
+#include <cstdint>
+#include <span>
+#include <string>
+
+#include "Channel.hpp"
+
+namespace sphdem::coupling {
+
+/// An InterfaceState of window `n` from `from` ("solid (solid_dem)"). Throws CouplingError.
+void checkStateMessage(const Received& in, std::uint64_t n, const std::string& from);
+/// An InterfaceForces of window `n` from `from`, for the ids `ids` in their order.
+void checkForcesMessage(const Received& out, std::uint64_t n, std::span<const std::int64_t> ids,
+                        const std::string& from);
+
+}  // namespace sphdem::coupling
