@@ -34,6 +34,7 @@ add_library(coupler_lib
   hub/Replay.cpp
   hub/WindowRecord.cpp
   hub/schemes/MessageChecks.cpp
+  hub/schemes/ParallelExplicit.cpp
   hub/schemes/SchemeRegistry.cpp
   hub/schemes/SerialExplicit.cpp)
 target_include_directories(coupler_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/hub)

@@ -100,6 +100,7 @@ int main(int argc, char** argv) {
     coupling::CouplerOptions o;
     o.endpoint = config::resolveEndpoint(coupling, runDir);
     o.caseHash = config::hashText(file.text());
+    o.scheme = coupling.scheme;
     o.windowSize = coupling.window;
     o.endTime = caseSettings.endTime;
     o.timeoutSeconds = coupling.timeout;

@@ -22,11 +22,14 @@
 # background; --manual SIDE starts the others and prints the command to start SIDE by hand.
 # Both run on DIR/case_debug.toml, the case with [coupling] timeout and connect_timeout set to
 # $SPHDEM_DEBUG_TIMEOUT (default 86400 s), so a side stopped at a breakpoint is not taken for dead.
-# --cpu: with one thread (the default) the three processes share one CPU (taskset): the
-# serial-explicit scheme runs one side at a time, and a message to a process asleep on another
-# CPU costs a cross-CPU wake-up at every hop (elastic gate, 2-core VM: 27 % of the wall time
-# saved). auto (default) takes the least busy CPU of those allowed, K that CPU, none no pinning
-# (always none with --threads > 1).
+# --cpu: with one thread (the default) and a serial scheme ([coupling] scheme serial_*) the
+# three processes share one CPU (taskset): the serial scheme runs one side at a time, and a
+# message to a process asleep on another CPU costs a cross-CPU wake-up at every hop (elastic
+# gate, 2-core VM: 27 % of the wall time saved). auto (default) takes the least busy CPU of
+# those allowed, K that CPU, none no pinning (always none with --threads > 1). A parallel
+# scheme (parallel_*) runs both sides at once, so they never share a CPU: auto puts the fluid on
+# the least busy CPU and the solid and the coupler on the next, K,L puts the fluid on K and the
+# others on L (a single K is refused); with one CPU allowed nothing is pinned.
 # Exit status: 0 success; otherwise that of the program that failed first (README, "Exit
 # codes": 1 run-time failure, 2 input error, 3 peer failure), 2 for a wrong command line.
 set -uo pipefail
@@ -102,6 +105,11 @@ read_program() {  # read_program ARRAY KEY DEFAULT: the words into ARRAY, or exi
 }
 read_program fluid_words fluid_program fluid_sph
 read_program solid_words solid_program solid_dem
+# [coupling] scheme: whether the two sides compute at once (parallel_*) or in turn.
+scheme=$(/usr/bin/python3 -c 'import sys, tomllib
+print(tomllib.load(open(sys.argv[1], "rb")).get("coupling", {}).get("scheme", "serial_explicit"))' "$case_file") &&
+  [ -n "${scheme:-}" ] || { echo "run_coupled: cannot read [coupling] of '$case_file'" >&2; exit 2; }
+case $scheme in parallel_*) parallel=1 ;; *) parallel=0 ;; esac
 for p in coupler/coupler fluid_sph/fluid_sph solid_dem/solid_dem; do
   [ -x "$build/$p" ] || { echo "run_coupled: $build/$p not built (run scripts/build.sh)" >&2; exit 2; }
 done
@@ -183,14 +191,12 @@ PY
   case_file="$out/case_debug.toml"
 fi
 
-# One CPU for the three (see --cpu above): auto picks the allowed CPU that was idlest over 0.1 s.
-pin=()
-case $cpu in
-  none) ;;
-  auto|[0-9]*)
-    if [ "$threads" = 1 ]; then
-      if [ "$cpu" = auto ]; then
-        cpu=$(/usr/bin/python3 - <<'PY'
+# CPUs (see --cpu above): serial schemes, one CPU for the three; parallel schemes, one for the
+# fluid and another for the solid and the coupler. auto picks the allowed CPUs that were
+# idlest over 0.1 s.
+declare -A pin_of=([coupler]="" [fluid]="" [solid]="")
+idlest_cpus() {
+  /usr/bin/python3 - <<'PY'
 import os, time
 def idle():
     out = {}
@@ -200,13 +206,39 @@ def idle():
             out[int(f[0][3:])] = int(f[4]) + int(f[5])  # idle + iowait
     return out
 a = idle(); time.sleep(0.1); b = idle()
-print(max(sorted(os.sched_getaffinity(0)), key=lambda c: b.get(c, 0) - a.get(c, 0)))
+print(" ".join(map(str, sorted(sorted(os.sched_getaffinity(0)),
+                               key=lambda c: a.get(c, 0) - b.get(c, 0)))))
 PY
-        ) || cpu=""
+}
+case $cpu in
+  none) ;;
+  auto|[0-9]*)
+    if [ "$threads" = 1 ]; then
+      if [ "$parallel" = 1 ]; then
+        if [ "$cpu" = auto ]; then
+          read -r first second _ < <(idlest_cpus) || first=""
+        elif [[ $cpu =~ ^([0-9]+),([0-9]+)$ ]] && [ "${BASH_REMATCH[1]}" != "${BASH_REMATCH[2]}" ]; then
+          first=${BASH_REMATCH[1]}; second=${BASH_REMATCH[2]}
+        else
+          echo "run_coupled: [coupling] scheme = $scheme runs the fluid and the solid at once:" \
+               "--cpu takes two CPUs K,L (the fluid on K, the solid and the coupler on L), auto" \
+               "or none, not '$cpu'" >&2
+          exit 2
+        fi
+        if [ -n "${first:-}" ] && [ -n "${second:-}" ]; then
+          pin_of[fluid]=$first; pin_of[solid]=$second; pin_of[coupler]=$second
+          cpu="$first,$second"
+        fi
+      else
+        if [ "$cpu" = auto ]; then
+          read -r cpu _ < <(idlest_cpus) || cpu=""
+        elif ! [[ $cpu =~ ^[0-9]+$ ]]; then
+          echo "run_coupled: --cpu takes auto, none or a CPU number, not '$cpu'" >&2; exit 2
+        fi
+        [ -n "$cpu" ] && pin_of=([coupler]=$cpu [fluid]=$cpu [solid]=$cpu)
       fi
-      [ -n "$cpu" ] && pin=(taskset -c "$cpu")
     fi ;;
-  *) echo "run_coupled: --cpu takes auto, none or a CPU number, not '$cpu'" >&2; exit 2 ;;
+  *) echo "run_coupled: --cpu takes auto, none, a CPU number or (parallel schemes) K,L, not '$cpu'" >&2; exit 2 ;;
 esac
 
 declare -A pid_of name_of
@@ -222,6 +254,8 @@ start() {  # start NAME COMMAND...
     fi
     return
   fi
+  local pin=()
+  [ -z "${pin_of[$name]}" ] || pin=(taskset -c "${pin_of[$name]}")
   "${pin[@]}" "$@" >"$out/$name.out" 2>&1 </dev/null &
   pid_of[$name]=$!
   name_of[$!]=$name
@@ -293,7 +327,13 @@ else
   start solid "${solid_words[@]}"
 fi
 for n in coupler fluid solid; do echo "$n=${pid_of[$n]:-}"; done >"$out/pids"
-[ ${#pin[@]} -eq 0 ] || echo "run_coupled: the three share CPU $cpu (--cpu none: no pinning)"
+if [ -n "${pin_of[fluid]}" ]; then
+  if [ "$parallel" = 1 ]; then
+    echo "run_coupled: the fluid on CPU ${pin_of[fluid]}, the solid and the coupler on CPU ${pin_of[solid]} (--cpu none: no pinning)"
+  else
+    echo "run_coupled: the three share CPU ${pin_of[fluid]} (--cpu none: no pinning)"
+  fi
+fi
 echo "run_coupled: coupler ${pid_of[coupler]}, fluid ${pid_of[fluid]:-(${debug_side:+debugger}${manual_side:+by hand})}, solid ${pid_of[solid]:-(${debug_side:+debugger}${manual_side:+by hand})}; logs in $out/"
 if [ -n "$debug_side" ]; then
   eval "dbg=($debugger)"  # the user's words, quotes honoured

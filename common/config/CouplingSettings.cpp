@@ -9,8 +9,10 @@ namespace sphdem::config {
 void declare(Schema& s, CouplingSettings& c) {
   s.real("window", c.window).unit("s").positive().doc(
       "Coupling window: interface data is exchanged once per window; each side subcycles inside");
-  s.choice("scheme", c.scheme, {"serial_explicit"}).doc(
-      "Coupling scheme: serial_explicit = solid state, then fluid step and forces, then solid step");
+  s.choice("scheme", c.scheme, {"serial_explicit", "parallel_explicit"}).doc(
+      "Coupling scheme: serial_explicit = solid state, then fluid step and forces, then solid "
+      "step; parallel_explicit = both sides step window n at once, the fluid on the solid's "
+      "state at t_n, the solid on the fluid's forces of window n-1 (proto/README.md §3)");
   s.string("endpoint", c.endpoint).doc(
       "\"ipc\" (a socket file coupler.ipc in the run directory) or a ZeroMQ URL such as "
       "\"tcp://0.0.0.0:5555\" (coupler) / \"tcp://host:5555\" (solvers)");

@@ -155,6 +155,7 @@ void Coupler::openRecord() {
   record_->setAttribute("start_time", options_.startTime);
   record_->setAttribute("end_time", options_.endTime);
   record_->setAttribute("windows", static_cast<double>(windows_));
+  record_->setAttribute("scheme", options_.scheme);
 }
 
 void Coupler::run() {

@@ -10,7 +10,8 @@ namespace {
 std::unique_ptr<output::SeriesWriter> openSeries(const std::string& path, std::uint64_t resume) {
   std::vector<std::string> columns{"window", "time", "interface_particles", "force_x", "force_y",
                                    "residual", "fluid_compute_s", "fluid_wait_s",
-                                   "solid_compute_s", "solid_wait_s", "coupler_relay_s"};
+                                   "solid_compute_s", "solid_wait_s", "coupler_relay_s",
+                                   "iterations", "displacement_residual", "force_residual"};
   if (resume == 0) return std::make_unique<output::SeriesWriter>(path, "windows", columns);
   return std::make_unique<output::SeriesWriter>(
       path, "windows", columns, output::SeriesWriter::Resume{static_cast<std::size_t>(resume)});
@@ -29,7 +30,8 @@ void ExchangeRecord::append(const WindowRecord& w, const InterfaceState& s,
                             const InterfaceForces& f) {
   series_->append({static_cast<double>(w.window), w.time,
                    static_cast<double>(w.interfaceParticles), w.forceX, w.forceY, w.residual,
-                   w.fluidCompute, w.fluidWait, w.solidCompute, w.solidWait, w.relaySeconds});
+                   w.fluidCompute, w.fluidWait, w.solidCompute, w.solidWait, w.relaySeconds,
+                   static_cast<double>(w.iterations), w.displacementResidual, w.forceResidual});
   if (!recordMessages_) return;
   char name[32];
   std::snprintf(name, sizeof name, "/messages/w%06llu/", static_cast<unsigned long long>(w.window));

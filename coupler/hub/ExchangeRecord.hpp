@@ -1,6 +1,12 @@
 #pragma once
 // coupling.h5: what crossed the interface, one row per window (/windows/<column>), and
-// optionally every message in full (/messages/wNNNNNN/...) for replay.
+// optionally every message in full (/messages/wNNNNNN/...) for replay. The columns:
+//   window, time [s], interface_particles, force_x, force_y [N] (sum over the interface),
+//   residual [N] (third law), fluid_/solid_compute_s, fluid_/solid_wait_s, coupler_relay_s [s],
+//   iterations (of the accepted window; 1 in an explicit scheme), displacement_residual [m] and
+//   force_residual [N] (|r| of the accepted iteration; NaN in an explicit scheme).
+// Attributes of /windows: the schedule, case_hash, scheme, and at the end largest_residual and
+// each side's compute/wait totals.
 #include <memory>
 #include <string>
 

@@ -103,6 +103,8 @@ RecordedRun RecordedRun::open(const std::string& path) {
                   : r.startTime + static_cast<double>(r.windows) * r.windowSize;
   if (r.windows == 0) throw CouplingError("replay: " + path + " records no window");
   r.caseHash = stringAttribute(path, "case_hash");
+  r.scheme = stringAttribute(path, "scheme");
+  if (r.scheme.empty()) r.scheme = "serial_explicit";  // records from before the schemes
   readOrThrow(path, windowGroup(0) + "state/x");  // messages are there
   return r;
 }
@@ -381,6 +383,15 @@ void Replay::farewell() {
 
 ReplayResult Replay::run() {
   ReplayResult result;
+  // The replay plays the serial order: window n's recorded state, then its recorded forces.
+  // That is what the fluid saw in either explicit scheme; the solid of a parallel run got
+  // F_n-1 in window n, and a side of an implicit run saw iterations, which are not recorded.
+  const bool playable = record_.scheme == "serial_explicit" ||
+                        (record_.scheme == "parallel_explicit" && options_.side == Role::Fluid);
+  if (!playable)
+    throw CouplingError("replay: " + options_.recordPath + " was recorded with scheme \"" +
+                        record_.scheme + "\"; the replay plays serial_explicit records (and "
+                        "parallel_explicit ones for the fluid)");
   try {
     channel_ = std::make_unique<Channel>(Channel::Kind::Router, options_.endpoint);
     spdlog::info("replay of {} for the {}: listening at {}, {} windows of {} s",

@@ -26,6 +26,7 @@ struct RecordedRun {
   double windowSize = 0, startTime = 0, endTime = 0;
   std::uint64_t windows = 0;
   std::string caseHash;  // of the case the record was made with ("" if not stored)
+  std::string scheme;    // the coupling scheme it was recorded with
   std::vector<double> times;  // t_n of each window
   /// Window n's state and forces (forces ids = state ids).
   InterfaceState state(std::uint64_t n) const;

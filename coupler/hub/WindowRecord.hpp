@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <limits>
 
 #include "InterfaceData.hpp"
 
@@ -20,6 +21,12 @@ struct WindowRecord {
   double residual = 0;            // N, |sum f_solid + sum f_fluid-from-solid|
   double fluidCompute = 0, fluidWait = 0, solidCompute = 0, solidWait = 0;  // s
   double relaySeconds = 0;        // coupler's own time to check and forward
+  // The scheme's iterations of this window (1 for an explicit scheme) and the convergence
+  // residuals of the accepted one, |r| of the displacement block [m] and of the force block
+  // [N] (ConvergenceMeasure); NaN where the scheme measures none (the explicit schemes).
+  std::uint32_t iterations = 1;
+  double displacementResidual = std::numeric_limits<double>::quiet_NaN();
+  double forceResidual = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// The third-law balance of one InterfaceForces: forceX/Y = sum f over the interface

@@ -80,6 +80,21 @@ bool strictlyIncreasing(std::span<const std::int64_t> ids) {
 
 }  // namespace
 
+const std::vector<std::string>& knownSchemes() {
+  static const std::vector<std::string> names{"serial_explicit", "parallel_explicit"};
+  return names;
+}
+
+bool isKnownScheme(const std::string& name) {
+  return std::find(knownSchemes().begin(), knownSchemes().end(), name) != knownSchemes().end();
+}
+
+std::string knownSchemesText() {
+  std::string text;
+  for (const auto& n : knownSchemes()) text += (text.empty() ? "\"" : ", \"") + n + "\"";
+  return text;
+}
+
 void validate(const WindowSchedule& w, const std::string& from) {
   const std::string msg = "invalid Welcome from the " + from + ": ";
   auto finite = [&](double v, const char* field) {
@@ -104,9 +119,9 @@ void validate(const WindowSchedule& w, const std::string& from) {
     throw CouplingError(msg + "'windows' is " + std::to_string(w.windows) + " but (end_time - " +
                         "start_time) / window_size = " + number(n) +
                         "; it must be that ratio rounded up");
-  if (!w.scheme.empty() && w.scheme != "serial_explicit")
-    throw CouplingError(msg + "'scheme' is \"" + w.scheme +
-                        "\"; this library speaks \"serial_explicit\" only");
+  if (!w.scheme.empty() && !isKnownScheme(w.scheme))
+    throw CouplingError(msg + "'scheme' is \"" + w.scheme + "\"; this library speaks " +
+                        knownSchemesText());
   if (w.timeoutSeconds < 0 || w.timeoutSeconds > kMaxTimeoutSeconds)
     throw CouplingError(msg + "'timeout_s' is " + number(w.timeoutSeconds) +
                         "; it must be in [0, " + number(kMaxTimeoutSeconds) + "] s");

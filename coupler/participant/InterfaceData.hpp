@@ -54,10 +54,17 @@ struct WindowSchedule {
 /// The longest deadline a Welcome may ask for (about 115 days; a debugging session uses 1 day).
 inline constexpr double kMaxTimeoutSeconds = 1e7;
 
+/// The coupling schemes (Welcome.scheme) this library takes part in. Each side sees the
+/// serial scheme's messages in either explicit scheme (proto/README.md §3).
+const std::vector<std::string>& knownSchemes();
+bool isKnownScheme(const std::string& name);
+/// The names quoted, for messages: "\"serial_explicit\", \"parallel_explicit\"".
+std::string knownSchemesText();
+
 /// Throws CouplingError naming `from` and the field unless every time is finite, window_size
 /// > 0, end_time > start_time, windows is ceil((end - start) / window_size) (within one, for
-/// round-off), the scheme is "serial_explicit" (or empty, its default), and timeout_s and
-/// heartbeat_interval_s are in [0, kMaxTimeoutSeconds].
+/// round-off), the scheme is one of knownSchemes() (or empty: "serial_explicit"), and timeout_s
+/// and heartbeat_interval_s are in [0, kMaxTimeoutSeconds].
 void validate(const WindowSchedule& w, const std::string& from);
 
 static_assert(std::endian::native == std::endian::little,

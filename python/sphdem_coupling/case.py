@@ -80,7 +80,7 @@ class CouplingSettings:
 
 # fluid_program / solid_program: a program name or any command line (only run_coupled.sh
 # reads them).
-_COUPLING_CHOICES = {"scheme": ("serial_explicit",)}
+_COUPLING_CHOICES = {"scheme": ("serial_explicit", "parallel_explicit")}
 
 
 def _check_type(where: str, key: str, value: Any, default: Any) -> Any:

@@ -115,7 +115,7 @@ class FakeCouplerTest(unittest.TestCase):
                                     "[0, 10000000] s"),
             (dict(heartbeat_interval_s=-math.inf), "'heartbeat_interval_s' is -inf"),
             (dict(scheme="implicit"), "'scheme' is \"implicit\"; this library speaks "
-                                      "\"serial_explicit\" only"),
+                                      "\"serial_explicit\", \"parallel_explicit\""),
         ]
         for override, expected in cases:
             with self.subTest(override=override):
