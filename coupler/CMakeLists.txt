@@ -33,16 +33,20 @@ add_library(coupler_lib
   hub/ParticipantTable.cpp
   hub/Replay.cpp
   hub/WindowRecord.cpp
+  hub/schemes/ImplicitExchange.cpp
+  hub/schemes/IterationControl.cpp
   hub/schemes/MessageChecks.cpp
   hub/schemes/ParallelExplicit.cpp
+  hub/schemes/ParallelImplicit.cpp
   hub/schemes/SchemeRegistry.cpp
-  hub/schemes/SerialExplicit.cpp)
+  hub/schemes/SerialExplicit.cpp
+  hub/schemes/SerialImplicit.cpp
+  hub/schemes/WindowInterface.cpp)
 target_include_directories(coupler_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/hub)
-target_link_libraries(coupler_lib PUBLIC sphdem_participant sphdem_common
-                      PRIVATE cppzmq ${HDF5_C_LIBRARIES})
-
 # sphdem_acceleration: the implicit schemes' accelerations (hub/acceleration/CMakeLists.txt).
 add_subdirectory(hub/acceleration)
+target_link_libraries(coupler_lib PUBLIC sphdem_participant sphdem_common sphdem_acceleration
+                      PRIVATE cppzmq ${HDF5_C_LIBRARIES})
 
 add_executable(coupler main.cpp)
 target_link_libraries(coupler PRIVATE coupler_lib CLI11::CLI11)

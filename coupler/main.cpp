@@ -5,6 +5,8 @@
 #include "Checkpoints.hpp"
 #include "Coupler.hpp"
 #include "Replay.hpp"
+#include "acceleration/AccelerationRegistry.hpp"
+#include "schemes/ImplicitOptions.hpp"
 #include "common/CommandLine.hpp"
 #include "common/Error.hpp"
 #include "common/ExitCodes.hpp"
@@ -18,6 +20,54 @@
 #include "common/config/RunDirectory.hpp"
 
 using namespace sphdem;
+
+namespace {
+
+/// [coupling.implicit] and [coupling.acceleration] as the implicit schemes take them, checked
+/// (ConfigError naming the file, the table and the key) before anything starts.
+coupling::ImplicitOptions implicitOptions(const config::CouplingSettings& c,
+                                          const std::string& casePath) {
+  coupling::ImplicitOptions o;
+  const auto& i = c.implicit;
+  o.maxIterations = static_cast<std::uint32_t>(i.maxIterations);
+  o.acceptAtMaxIterations = i.onMaxIterations == "accept";
+  // Both limits of a block 0: measured and recorded, not tested (CouplingSettings.hpp).
+  o.displacement.reset();
+  o.force.reset();
+  if (i.displacementAbsolute > 0 || i.displacementRelative > 0)
+    o.displacement = {"displacement", i.displacementAbsolute, i.displacementRelative};
+  if (i.forceAbsolute > 0 || i.forceRelative > 0)
+    o.force = {"force", i.forceAbsolute, i.forceRelative};
+  const auto& a = c.acceleration;
+  auto& s = o.acceleration;
+  s.method = a.method;
+  s.relaxation = a.relaxation;
+  s.minRelaxation = a.minRelaxation;
+  s.maxRelaxation = a.maxRelaxation;
+  s.reusedWindows = a.reusedWindows;
+  s.maxColumns = a.maxColumns;
+  s.filterLimit = a.filterLimit;
+  s.scaling = a.scaling;
+  try {
+    coupling::acceleration::makeAcceleration(s);
+  } catch (const ConfigError& e) {
+    throw ConfigError(casePath + ": [coupling.acceleration] " + e.what());
+  }
+  try {
+    coupling::checkImplicitOptions(o);
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    throw ConfigError(casePath + ": " + (what.rfind("[coupling.", 0) == 0 ? "" : "[coupling.implicit] ") + what);
+  }
+  if (c.scheme == "parallel_implicit" && a.method == "aitken")
+    spdlog::warn("{}: [coupling.acceleration] method = \"aitken\" with scheme = "
+                 "\"parallel_implicit\": one relaxation factor damps the parallel scheme's "
+                 "oscillating iterations poorly and may stall (Aitken_Kuttler2008.hpp); "
+                 "\"iqn_ils\" is the method for it", casePath);
+  return o;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"coupler: joins fluid_sph and solid_dem (or any program speaking proto/) over "
@@ -101,6 +151,7 @@ int main(int argc, char** argv) {
     o.endpoint = config::resolveEndpoint(coupling, runDir);
     o.caseHash = config::hashText(file.text());
     o.scheme = coupling.scheme;
+    if (config::isImplicit(coupling)) o.implicit = implicitOptions(coupling, casePath);
     o.windowSize = coupling.window;
     o.endTime = caseSettings.endTime;
     o.timeoutSeconds = coupling.timeout;

@@ -116,7 +116,8 @@ void checkBulkAgainstProtobuf(const BulkMessage& b, const v1::Envelope& e) {
     const BulkScalars& s = b.scalars;
     if (s.window != m.window() || !sameBits(s.time, m.time()) ||
         s.finalWindow != m.final_window() || !sameBits(s.computeSeconds, m.compute_s()) ||
-        !sameBits(s.waitSeconds, m.wait_s()))
+        !sameBits(s.waitSeconds, m.wait_s()) || s.iteration != m.iteration() ||
+        s.windowEnd != m.window_end())
       finding("state scalars");
     if (!std::equal(b.ids.begin(), b.ids.end(), m.ids().begin(), m.ids().end()))
       finding("state ids");
@@ -135,7 +136,7 @@ void checkBulkAgainstProtobuf(const BulkMessage& b, const v1::Envelope& e) {
     if (s.window != m.window() || !sameBits(s.time, m.time()) ||
         s.finalWindow != m.final_window() || !sameBits(s.reactionX, m.reaction_x()) ||
         !sameBits(s.reactionY, m.reaction_y()) || !sameBits(s.computeSeconds, m.compute_s()) ||
-        !sameBits(s.waitSeconds, m.wait_s()))
+        !sameBits(s.waitSeconds, m.wait_s()) || s.iteration != m.iteration())
       finding("forces scalars");
     if (!std::equal(b.ids.begin(), b.ids.end(), m.ids().begin(), m.ids().end()))
       finding("forces ids");

@@ -6,13 +6,66 @@
 
 namespace sphdem::config {
 
+namespace {
+
+void declareImplicit(Schema& s, ImplicitSettings& i) {
+  s.integer("max_iterations", i.maxIterations).min(1).max(1000).doc(
+      "Most iterations of one window; then on_max_iterations decides");
+  s.choice("on_max_iterations", i.onMaxIterations, {"stop", "accept"}).doc(
+      "A window not converged in max_iterations: stop = end the run naming the window and its "
+      "residuals; accept = warn and go on with the last iteration");
+  s.real("displacement_absolute", i.displacementAbsolute).unit("m").min(0).doc(
+      "Converged when |r_d| <= this, r_d = the solid's window displacement (x_n+1 - x_n) less "
+      "the one the fluid was given, 2-norm over the interface particles");
+  s.real("displacement_relative", i.displacementRelative).min(0).doc(
+      "... or when |r_d| <= this times |the solid's window displacement|");
+  s.real("force_absolute", i.forceAbsolute).unit("N").min(0).doc(
+      "Converged when |r_f| <= this, r_f = this iteration's fluid forces less those the solid "
+      "was given (serial: the last iteration's), 2-norm; both force limits 0: not tested");
+  s.real("force_relative", i.forceRelative).min(0).doc(
+      "... or when |r_f| <= this times |this iteration's fluid forces|");
+}
+
+void declareAcceleration(Schema& s, AccelerationKeys& a) {
+  s.choice("method", a.method, {"constant", "aitken", "iqn_ils"}).doc(
+      "Acceleration of the implicit schemes' iterations: constant under-relaxation, Aitken "
+      "(serial_implicit), or IQN-ILS quasi-Newton (Degroote 2009)");
+  s.real("relaxation", a.relaxation).doc(
+      "omega in (0, 1]: constant's relaxation, Aitken's first, IQN-ILS's step without columns; "
+      "unset: 0.5, 0.5, 0.1");
+  s.real("min_relaxation", a.minRelaxation).doc("aitken: floor of |omega|; unset: 1e-4");
+  s.real("max_relaxation", a.maxRelaxation).doc("aitken: cap of |omega|; unset: 2");
+  s.integer("reused_windows", a.reusedWindows).doc(
+      "iqn_ils: past windows whose columns are kept; unset: 8");
+  s.integer("max_columns", a.maxColumns).doc("iqn_ils: most columns kept; unset: 50");
+  s.real("filter_limit", a.filterLimit).doc(
+      "iqn_ils: a column is dropped when what is left of it after the newer ones is below this "
+      "fraction of it, in [0, 1); unset: 1e-3");
+  s.choice("scaling", a.scaling, {"value", "none"}).doc(
+      "aitken, iqn_ils: each block divided by its norm (value) or not (none); unset: value");
+}
+
+}  // namespace
+
+const std::vector<std::string>& couplingSchemes() {
+  static const std::vector<std::string> names{"serial_explicit", "parallel_explicit",
+                                              "serial_implicit", "parallel_implicit"};
+  return names;
+}
+
+bool isImplicit(const CouplingSettings& c) {
+  return c.scheme == "serial_implicit" || c.scheme == "parallel_implicit";
+}
+
 void declare(Schema& s, CouplingSettings& c) {
   s.real("window", c.window).unit("s").positive().doc(
       "Coupling window: interface data is exchanged once per window; each side subcycles inside");
-  s.choice("scheme", c.scheme, {"serial_explicit", "parallel_explicit"}).doc(
+  s.choice("scheme", c.scheme, couplingSchemes()).doc(
       "Coupling scheme: serial_explicit = solid state, then fluid step and forces, then solid "
       "step; parallel_explicit = both sides step window n at once, the fluid on the solid's "
-      "state at t_n, the solid on the fluid's forces of window n-1 (proto/README.md §3)");
+      "state at t_n, the solid on the fluid's forces of window n-1; serial_implicit, "
+      "parallel_implicit = the same orders, each window iterated until converged "
+      "([coupling.implicit], [coupling.acceleration]; proto/README.md §3)");
   s.string("endpoint", c.endpoint).doc(
       "\"ipc\" (a socket file coupler.ipc in the run directory) or a ZeroMQ URL such as "
       "\"tcp://0.0.0.0:5555\" (coupler) / \"tcp://host:5555\" (solvers)");
@@ -35,6 +88,10 @@ void declare(Schema& s, CouplingSettings& c) {
   s.string("solid_program", c.solidProgram)
       .doc("What scripts/run_coupled.sh starts as the solid participant: solid_dem, lammps "
            "(solid_lammps/lammps_solid.py), or any command line, as fluid_program");
+  s.table<ImplicitSettings>("implicit", c.implicit, declareImplicit)
+      .doc("Implicit schemes: convergence limits and the iteration limit");
+  s.table<AccelerationKeys>("acceleration", c.acceleration, declareAcceleration)
+      .doc("Implicit schemes: the acceleration of the iterations (computed in the coupler)");
 }
 
 std::string resolveEndpoint(const CouplingSettings& c, const std::string& runDirectory) {

@@ -2,11 +2,34 @@
 // [coupling]: the window schedule and the transport, read by the coupler and by both solvers
 // when they run coupled.
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "common/config/Schema.hpp"
 
 namespace sphdem::config {
+
+/// [coupling.implicit]: when an implicit scheme accepts a window (proto/README.md §3). A block
+/// has converged when |r| <= absolute or |r| <= relative |new value| (2-norms over the
+/// interface: ConvergenceMeasure); a block with both limits 0 is recorded, not tested.
+struct ImplicitSettings {
+  int maxIterations = 30;
+  std::string onMaxIterations = "stop";  // "stop" | "accept"
+  double displacementAbsolute = 1e-9;    // m
+  double displacementRelative = 1e-3;
+  double forceAbsolute = 1e-6;           // N
+  double forceRelative = 1e-3;
+};
+
+/// [coupling.acceleration]: the implicit schemes' acceleration, built by the coupler's
+/// AccelerationRegistry; a parameter left unset takes the method's default.
+struct AccelerationKeys {
+  std::string method = "iqn_ils";  // "constant" | "aitken" | "iqn_ils"
+  std::optional<double> relaxation, minRelaxation, maxRelaxation, filterLimit;
+  std::optional<int> reusedWindows, maxColumns;
+  std::optional<std::string> scaling;  // "value" | "none"
+};
 
 struct CouplingSettings {
   double window = 1e-4;              // s
@@ -19,7 +42,13 @@ struct CouplingSettings {
   double checkpointInterval = 0;     // s of simulated time between checkpoints; 0 = none
   std::string fluidProgram = "fluid_sph";  // what the launch script starts as the fluid
   std::string solidProgram = "solid_dem";  // ... and as the solid
+  ImplicitSettings implicit;
+  AccelerationKeys acceleration;
 };
+
+/// The coupling schemes, as [coupling] scheme names them.
+const std::vector<std::string>& couplingSchemes();
+bool isImplicit(const CouplingSettings& c);
 
 void declare(Schema& s, CouplingSettings& c);
 

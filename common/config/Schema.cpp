@@ -243,6 +243,45 @@ Param& Schema::choice(std::string key, std::string& target, std::vector<std::str
   return p;
 }
 
+Param& Schema::real(std::string key, std::optional<double>& target) {
+  Param& p = add(std::move(key), ParamType::Real);
+  p.defaultText_ = [] { return std::string("unset"); };
+  p.assign_ = [&target](const toml::node& n, const Location& at, const Param& self) {
+    double v = numberOf(n, at, self.key_, self.unit_);
+    self.checkNumber(v, at, n);
+    target = v;
+  };
+  return p;
+}
+
+Param& Schema::integer(std::string key, std::optional<int>& target) {
+  Param& p = add(std::move(key), ParamType::Integer);
+  p.defaultText_ = [] { return std::string("unset"); };
+  p.assign_ = [&target](const toml::node& n, const Location& at, const Param& self) {
+    if (!n.is_integer()) fail(at, &n, "key '" + self.key_ + "' must be an integer, got " + shown(n));
+    long long v = *n.value<long long>();
+    self.checkNumber(static_cast<double>(v), at, n);
+    if (v > 2147483647LL || v < -2147483648LL)
+      fail(at, &n, self.key_ + " = " + shown(n) + " does not fit a 32-bit integer");
+    target = static_cast<int>(v);
+  };
+  return p;
+}
+
+Param& Schema::choice(std::string key, std::optional<std::string>& target,
+                      std::vector<std::string> allowed) {
+  std::string& holder = optionalChoices_.emplace_back();
+  Param& p = choice(std::move(key), holder, std::move(allowed));
+  p.defaultText_ = [] { return std::string("unset"); };
+  auto assignString = p.assign_;
+  p.assign_ = [&target, &holder, assignString](const toml::node& n, const Location& at,
+                                               const Param& self) {
+    assignString(n, at, self);
+    target = holder;
+  };
+  return p;
+}
+
 Param& Schema::vec2(std::string key, std::array<double, 2>& target) {
   Param& p = add(std::move(key), ParamType::Vec2);
   p.defaultText_ = [&target] {

@@ -11,6 +11,7 @@
 //   }
 // The default of a key that is not `required()` is the member's initial value.
 #include <array>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -82,6 +83,13 @@ class Schema {
   Param& string(std::string key, std::string& target);
   /// A model or mode chosen by name; anything else is an error listing the valid names.
   Param& choice(std::string key, std::string& target, std::vector<std::string> allowed);
+  /// Keys that may be left unset, the code choosing a value then (e.g. an acceleration's
+  /// parameters, each method with its own default): std::nullopt unless the file sets them.
+  /// The reference shows their default as "unset"; say in the doc what unset means.
+  Param& real(std::string key, std::optional<double>& target);
+  Param& integer(std::string key, std::optional<int>& target);
+  Param& choice(std::string key, std::optional<std::string>& target,
+                std::vector<std::string> allowed);
   /// A 2-vector written [x, y].
   Param& vec2(std::string key, std::array<double, 2>& target);
   Param& realList(std::string key, std::vector<double>& target);
@@ -122,6 +130,7 @@ class Schema {
  private:
   std::string doc_;
   std::vector<std::unique_ptr<Param>> params_;
+  std::deque<std::string> optionalChoices_;  // what an optional choice is parsed into first
 
   Param& add(std::string key, ParamType type);
   Param& addTable(std::string key, ParamType type, std::function<void(Schema&)> bind,

@@ -36,6 +36,9 @@ std::uint64_t windowCount(double start, double end, double window) {
 Coupler::Coupler(CouplerOptions options) : options_(std::move(options)) {
   if (!(options_.windowSize > 0) || !(options_.endTime > options_.startTime))
     throw CouplingError("coupler: window size must be > 0 and end time after start time");
+  // Bad options are refused before the endpoint is bound, not at the first window.
+  checkSchemeName(options_.scheme);
+  if (schemeIteratesWindows(options_.scheme)) checkImplicitOptions(options_.implicit);
   windows_ = windowCount(options_.startTime, options_.endTime, options_.windowSize);
 }
 
@@ -85,10 +88,20 @@ void Coupler::handshake() {
       refuse(r->from, "case hash " + h.case_hash() + " differs from the coupler's " +
                           options_.caseHash +
                           ": the participants must be started with the same case file");
+    if (schemeIteratesWindows(options_.scheme) && !h.supports_window_iterations())
+      refuse(r->from,
+             "the scheme \"" + options_.scheme + "\" redoes a window until it converges, and " +
+                 h.participant() + " cannot: it does not save and load its state at a window's "
+                 "start (Hello.supports_window_iterations is false" +
+                 (h.no_window_iterations_reason().empty() ? std::string()
+                                                          : ": " + h.no_window_iterations_reason()) +
+                 "); use an explicit scheme with it");
     p.connected = true;
     p.name = h.participant();
     p.program = h.program();
     p.supportsCheckpoints = h.supports_checkpoints();
+    p.supportsWindowIterations = h.supports_window_iterations();
+    p.noWindowIterationsReason = h.no_window_iterations_reason();
     spdlog::info("{} connected as the {} ({})", h.participant(), roleText, h.program());
   }
   const ParticipantEntry* noCheckpoints =
@@ -121,6 +134,7 @@ void Coupler::welcome() {
     w->set_scheme(options_.scheme);
     w->set_timeout_s(options_.timeoutSeconds);
     w->set_heartbeat_interval_s(options_.heartbeatSeconds);
+    if (schemeIteratesWindows(options_.scheme)) w->set_max_iterations(options_.implicit.maxIterations);
     link_->send(e, r);
   }
 }
@@ -180,7 +194,8 @@ void Coupler::run() {
                                    options_.windowSize);
     WindowRecorder recorder(record_.get(), onWindow_, options_.restartLargestResidual);
     const WindowClock clock{options_.startTime, options_.windowSize, windows_};
-    auto scheme = makeScheme(options_.scheme, SchemeContext{*link_, clock, checkpoints, recorder});
+    auto scheme = makeScheme(options_.scheme, SchemeContext{*link_, clock, checkpoints, recorder},
+                             options_.implicit);
     for (std::uint64_t n = options_.restartWindow; n < windows_; ++n) {
       scheme->runWindow(n);
       largestResidual_ = recorder.largestResidual();

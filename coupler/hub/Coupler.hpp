@@ -10,6 +10,7 @@
 #include "InterfaceData.hpp"
 #include "ParticipantTable.hpp"
 #include "WindowRecord.hpp"
+#include "schemes/ImplicitOptions.hpp"
 
 namespace sphdem::coupling {
 
@@ -37,6 +38,8 @@ struct CouplerOptions {
   // A restart: begin at this window (its checkpoint must exist), the record truncated to it.
   std::uint64_t restartWindow = 0;
   double restartLargestResidual = 0;
+  /// The implicit schemes' iterations: limits, acceleration (schemes/ImplicitOptions.hpp).
+  ImplicitOptions implicit;
 };
 
 class Coupler {

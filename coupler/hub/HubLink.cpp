@@ -48,6 +48,11 @@ Received HubLink::receive(Role from, int body, std::string what) {
 }
 
 std::vector<Received> HubLink::receive(const std::vector<Expected>& expected) {
+  struct CountWait {  // the wall time of this call, on every way out
+    double& total;
+    Clock::time_point start = Clock::now();
+    ~CountWait() { total += std::chrono::duration<double>(Clock::now() - start).count(); }
+  } countWait{waitedSeconds_};
   std::vector<Received> got(expected.size());
   std::vector<bool> done(expected.size(), false);
   std::size_t left = expected.size();

@@ -8,6 +8,7 @@
 // heartbeats both sides every `heartbeat` seconds, the one it waits for (which computes and
 // looks for a Stop once per heartbeat interval) and the other (which may wait for the coupler).
 #include <array>
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -65,6 +66,8 @@ class HubLink {
   const ParticipantTable& participants() const { return participants_; }
   Channel& channel() { return *channel_; }
   double timeoutSeconds() const { return timeoutSeconds_; }
+  /// Wall time spent inside receive() so far: waiting for the sides.
+  double waitedSeconds() const { return waitedSeconds_; }
 
  private:
   void heartbeatAll();
@@ -75,6 +78,24 @@ class HubLink {
   const ParticipantTable& participants_;
   double timeoutSeconds_, heartbeatSeconds_;
   std::array<bool, 2> departed_{};  // said Goodbye (fluid, solid): gone, not heartbeated
+  double waitedSeconds_ = 0;
+};
+
+/// The hub's own time (checks, copies, encoding, sends) since it was made: wall time less the
+/// time waiting in HubLink::receive(). What coupling.h5 records as coupler_relay_s.
+class HubStopwatch {
+ public:
+  explicit HubStopwatch(const HubLink& link)
+      : link_(link), start_(std::chrono::steady_clock::now()), waited_(link.waitedSeconds()) {}
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() -
+           (link_.waitedSeconds() - waited_);
+  }
+
+ private:
+  const HubLink& link_;
+  std::chrono::steady_clock::time_point start_;
+  double waited_;
 };
 
 /// The deadline as ZeroMQ takes it (whole milliseconds).

@@ -125,6 +125,7 @@ void setCommonScalars(const BulkScalars& s, Body& m) {
   m.set_final_window(s.finalWindow);
   m.set_compute_s(s.computeSeconds);
   m.set_wait_s(s.waitSeconds);
+  m.set_iteration(s.iteration);
 }
 
 /// The scalars of a bulk message read in place, set on `e` (its arrays stay in the frame).
@@ -133,6 +134,7 @@ void setScalars(const BulkMessage& b, v1::Envelope& e) {
   e.set_sequence(b.sequence);
   if (b.body == v1::Envelope::kState) {
     setCommonScalars(b.scalars, *e.mutable_state());
+    e.mutable_state()->set_window_end(b.scalars.windowEnd);
   } else {
     auto* m = e.mutable_forces();
     setCommonScalars(b.scalars, *m);
@@ -165,6 +167,8 @@ bool Received::copyTo(InterfaceState& s) const {
   s.window = sc.window;
   s.time = sc.time;
   s.finalWindow = sc.finalWindow;
+  s.iteration = sc.iteration;
+  s.windowEnd = sc.windowEnd;
   return copyArraysChecked(stateView(), s);
 }
 
@@ -175,6 +179,7 @@ bool Received::copyTo(InterfaceForces& f) const {
   f.finalWindow = sc.finalWindow;
   f.reactionX = sc.reactionX;
   f.reactionY = sc.reactionY;
+  f.iteration = sc.iteration;
   return copyArraysChecked(forcesView(), f);
 }
 
@@ -214,6 +219,7 @@ std::string bodyName(const v1::Envelope& e) {
     case v1::Envelope::kHeartbeat: return "Heartbeat";
     case v1::Envelope::kGoodbye: return "Goodbye";
     case v1::Envelope::kCheckpointDone: return "CheckpointDone";
+    case v1::Envelope::kIterationVerdict: return "IterationVerdict";
     case v1::Envelope::BODY_NOT_SET: return "an empty Envelope";
   }
   return "an unknown body";

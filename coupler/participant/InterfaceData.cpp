@@ -81,8 +81,13 @@ bool strictlyIncreasing(std::span<const std::int64_t> ids) {
 }  // namespace
 
 const std::vector<std::string>& knownSchemes() {
-  static const std::vector<std::string> names{"serial_explicit", "parallel_explicit"};
+  static const std::vector<std::string> names{"serial_explicit", "parallel_explicit",
+                                              "serial_implicit", "parallel_implicit"};
   return names;
+}
+
+bool isImplicitScheme(const std::string& name) {
+  return name == "serial_implicit" || name == "parallel_implicit";
 }
 
 bool isKnownScheme(const std::string& name) {

@@ -19,6 +19,8 @@ struct InterfaceState {
   std::vector<double> vx, vy;  // m/s
   std::vector<double> radius;  // m
   bool finalWindow = false;
+  std::uint32_t iteration = 0;  // implicit schemes: the window's iteration (set by the library)
+  bool windowEnd = false;       // the state at the window's end, t_n+1 (implicit schemes)
   std::size_t size() const { return ids.size(); }
   void resize(std::size_t n) {
     ids.resize(n);
@@ -39,6 +41,7 @@ struct InterfaceForces {
   double reactionX = 0.0;        // N, sum of the forces the solid applied on the fluid
   double reactionY = 0.0;
   bool finalWindow = false;
+  std::uint32_t iteration = 0;  // implicit schemes: the window's iteration (set by the library)
   std::size_t size() const { return ids.size(); }
 };
 
@@ -55,9 +58,12 @@ struct WindowSchedule {
 inline constexpr double kMaxTimeoutSeconds = 1e7;
 
 /// The coupling schemes (Welcome.scheme) this library takes part in. Each side sees the
-/// serial scheme's messages in either explicit scheme (proto/README.md §3).
+/// serial scheme's messages in either explicit scheme; the implicit ones add the window end
+/// and the coupler's verdict per iteration (proto/README.md §3).
 const std::vector<std::string>& knownSchemes();
 bool isKnownScheme(const std::string& name);
+/// The schemes that iterate windows (a participant must be able to redo one).
+bool isImplicitScheme(const std::string& name);
 /// The names quoted, for messages: "\"serial_explicit\", \"parallel_explicit\"".
 std::string knownSchemesText();
 

@@ -28,11 +28,14 @@ constexpr int kForcesFinal = Forces::kFinalWindowFieldNumber;
 constexpr int kWindow = State::kWindowFieldNumber, kTime = State::kTimeFieldNumber;
 constexpr int kIds = State::kIdsFieldNumber;
 constexpr int kCompute = State::kComputeSFieldNumber, kWait = State::kWaitSFieldNumber;
+constexpr int kIteration = State::kIterationFieldNumber;
+constexpr int kWindowEnd = State::kWindowEndFieldNumber;
 static_assert(kWindow == static_cast<int>(Forces::kWindowFieldNumber) &&
               kTime == static_cast<int>(Forces::kTimeFieldNumber) &&
               kIds == static_cast<int>(Forces::kIdsFieldNumber) &&
               kCompute == static_cast<int>(Forces::kComputeSFieldNumber) &&
-              kWait == static_cast<int>(Forces::kWaitSFieldNumber),
+              kWait == static_cast<int>(Forces::kWaitSFieldNumber) &&
+              kIteration == static_cast<int>(Forces::kIterationFieldNumber),
               "both bodies number these fields alike, and are read and written alike");
 
 constexpr std::uint32_t tag(int field, std::uint32_t wireType) {
@@ -159,6 +162,8 @@ bool readBody(CodedInputStream& in, const std::uint8_t* base, int body, BulkMess
       if (field == kWindow) out.scalars.window = u;
       else if (field == (state ? kStateFinal : kForcesFinal))
         out.scalars.finalWindow = u != 0;
+      else if (field == kIteration) out.scalars.iteration = static_cast<std::uint32_t>(u);
+      else if (state && field == kWindowEnd) out.scalars.windowEnd = u != 0;
       else return false;
     } else if (wire == kFixed64) {
       if (!in.ReadLittleEndian64(&u)) return false;
@@ -291,6 +296,8 @@ void BulkEncoder::measure(IdsMemo* memo) {
   if (scalars_.finalWindow) b += 2;
   if (bitsOf(scalars_.computeSeconds) != 0) b += 9;
   if (bitsOf(scalars_.waitSeconds) != 0) b += 9;
+  if (scalars_.iteration != 0) b += 1 + CodedOutputStream::VarintSize32(scalars_.iteration);
+  if (body_ == Env::kState && scalars_.windowEnd) b += 2;
   bodyBytes_ = b;
   size_ = (version_ != 0 ? 1 + CodedOutputStream::VarintSize32(version_) : 0) +
           (sequence_ != 0 ? 1 + sequenceWidth(sequence_) : 0) + 1 +
@@ -351,6 +358,8 @@ bool BulkEncoder::write(void* out) const {
     varint(state ? kStateFinal : kForcesFinal, 1);
   fixed(kCompute, scalars_.computeSeconds);
   fixed(kWait, scalars_.waitSeconds);
+  if (scalars_.iteration != 0) varint(kIteration, scalars_.iteration);
+  if (state && scalars_.windowEnd) varint(kWindowEnd, 1);
   return valuesOk;
 }
 

@@ -28,6 +28,8 @@ struct BulkScalars {
   bool finalWindow = false;
   double computeSeconds = 0.0, waitSeconds = 0.0;
   double reactionX = 0.0, reactionY = 0.0;  // InterfaceForces only
+  std::uint32_t iteration = 0;              // implicit schemes: the window's iteration
+  bool windowEnd = false;                   // InterfaceState only: the state at t_n+1
 };
 
 /// One list of ids both as protobuf's packed varints and decoded: the last ids a Channel sent

@@ -29,6 +29,8 @@ void toMessage(const InterfaceState& s, v1::InterfaceState& m) {
   copyIn(s.vy, m.mutable_vy());
   copyIn(s.radius, m.mutable_radius());
   m.set_final_window(s.finalWindow);
+  m.set_iteration(s.iteration);
+  m.set_window_end(s.windowEnd);
 }
 
 void fromMessage(const v1::InterfaceState& m, InterfaceState& s) {
@@ -41,6 +43,8 @@ void fromMessage(const v1::InterfaceState& m, InterfaceState& s) {
   copyOut(m.vy(), s.vy);
   copyOut(m.radius(), s.radius);
   s.finalWindow = m.final_window();
+  s.iteration = m.iteration();
+  s.windowEnd = m.window_end();
 }
 
 void toMessage(const InterfaceForces& f, v1::InterfaceForces& m) {
@@ -52,6 +56,7 @@ void toMessage(const InterfaceForces& f, v1::InterfaceForces& m) {
   m.set_reaction_x(f.reactionX);
   m.set_reaction_y(f.reactionY);
   m.set_final_window(f.finalWindow);
+  m.set_iteration(f.iteration);
 }
 
 void fromMessage(const v1::InterfaceForces& m, InterfaceForces& f) {
@@ -63,6 +68,7 @@ void fromMessage(const v1::InterfaceForces& m, InterfaceForces& f) {
   f.reactionX = m.reaction_x();
   f.reactionY = m.reaction_y();
   f.finalWindow = m.final_window();
+  f.iteration = m.iteration();
 }
 
 InterfaceStateView view(const v1::InterfaceState& m) {
@@ -85,11 +91,16 @@ BulkScalars commonScalars(const Body& m) {
   s.finalWindow = m.final_window();
   s.computeSeconds = m.compute_s();
   s.waitSeconds = m.wait_s();
+  s.iteration = m.iteration();
   return s;
 }
 }  // namespace
 
-BulkScalars scalarsOf(const v1::InterfaceState& m) { return commonScalars(m); }
+BulkScalars scalarsOf(const v1::InterfaceState& m) {
+  BulkScalars s = commonScalars(m);
+  s.windowEnd = m.window_end();
+  return s;
+}
 
 BulkScalars scalarsOf(const v1::InterfaceForces& m) {
   BulkScalars s = commonScalars(m);

@@ -1,5 +1,6 @@
 #include "Participant.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -136,6 +137,9 @@ void Participant::initialize() {
   h->set_case_hash(options_.caseHash);
   h->set_program(options_.program);
   h->set_supports_checkpoints(options_.supportsCheckpoints);
+  h->set_supports_window_iterations(options_.supportsWindowIterations);
+  if (!options_.supportsWindowIterations)
+    h->set_no_window_iterations_reason(options_.noWindowIterationsReason);
   channel_->send(hello);
   Received welcome;
   receiveInto(&welcome, v1::Envelope::kWelcome, "Welcome", options_.connectTimeoutSeconds);
@@ -147,6 +151,15 @@ void Participant::initialize() {
   startTime_ = w.start_time();
   endTime_ = w.end_time();
   windows_ = w.windows();
+  implicit_ = isImplicitScheme(w.scheme());
+  maxIterations_ = w.max_iterations();
+  if (implicit_ && !options_.supportsWindowIterations)
+    throw CouplingError("Participant '" + options_.name + "': the coupler runs the implicit "
+                        "scheme \"" + w.scheme() + "\", which redoes windows, and this side "
+                        "said it cannot (supportsWindowIterations is false)");
+  if (implicit_ && maxIterations_ == 0)
+    throw CouplingError("Participant '" + options_.name + "': invalid Welcome: scheme \"" +
+                        w.scheme() + "\" with max_iterations 0");
   if (w.timeout_s() > 0) options_.timeoutSeconds = w.timeout_s();
   heartbeatSeconds_ = w.heartbeat_interval_s();
   checkpointEvery_ = w.checkpoint_every();
@@ -188,11 +201,15 @@ bool Participant::isWindowComplete() const { return phase_ == Phase::WindowCompl
 void Participant::writeState(const InterfaceState& state) {
   if (options_.role != Role::Solid)
     throw CouplingError("Participant '" + options_.name + "': writeState() is the solid's call");
-  expectPhase(Phase::WindowStart, "writeState()");
+  // An implicit scheme's window end: the state at t_n+1, then the coupler's verdict.
+  const bool windowEnd = implicit_ && phase_ == Phase::WindowComplete;
+  if (!windowEnd) expectPhase(Phase::WindowStart, "writeState()");
   expectNoCheckpointDue("writeState()");
   BulkScalars s;
   s.window = window_;
   s.time = time();
+  s.iteration = iteration_;
+  s.windowEnd = windowEnd;
   InterfaceStateView v = view(state);
   v.time = s.time;
   const std::string local = std::string("local solid (") + options_.name + ")";
@@ -200,8 +217,17 @@ void Participant::writeState(const InterfaceState& state) {
   countCompute();
   s.computeSeconds = sinceLast_.computeSeconds;
   s.waitSeconds = sinceLast_.waitSeconds;
+  if (windowEnd && !std::equal(v.ids.begin(), v.ids.end(), stateIds_->begin(), stateIds_->end()))
+    throw CouplingError("Participant '" + options_.name + "': writeState() at the end of window " +
+                        std::to_string(window_) + " with other ids than at its start: the end "
+                        "state must be of the window's interface particles, in their order");
   // Encoded from the state's arrays where they are (InterfaceWire.hpp): no copy of the state.
   if (!channel_->sendState(s, v)) failValues(v, local);
+  if (windowEnd) {
+    noteExchange();
+    awaitVerdict();
+    return;
+  }
   stateIds_ = channel_->lastSentIds();
   phase_ = Phase::AwaitForces;
 }
@@ -220,9 +246,7 @@ void Participant::readForces(InterfaceForces& into) {
   Received r;
   receiveInto(&r, v1::Envelope::kForces, "InterfaceForces", options_.timeoutSeconds);
   const auto& m = r.envelope.forces();
-  if (m.window() != window_)
-    throw CouplingError("InterfaceForces from the coupler: window " + std::to_string(m.window()) +
-                        ", expected " + std::to_string(window_));
+  expectWindow("InterfaceForces", m.window(), m.iteration());
   const InterfaceForcesView v = r.forcesView();
   validateShape(v, *stateIds_, "coupler");
   if (!r.copyTo(into)) failValues(v, "coupler");  // the values checked as they are copied out
@@ -243,9 +267,7 @@ void Participant::readState(InterfaceState& into) {
   Received r;
   receiveInto(&r, v1::Envelope::kState, "InterfaceState", options_.timeoutSeconds);
   const auto& m = r.envelope.state();
-  if (m.window() != window_)
-    throw CouplingError("InterfaceState from the coupler: window " + std::to_string(m.window()) +
-                        ", expected " + std::to_string(window_));
+  expectWindow("InterfaceState", m.window(), m.iteration());
   const InterfaceStateView v = r.stateView();
   validateShape(v, "coupler");
   if (!r.copyTo(into)) failValues(v, "coupler");  // the values checked as they are copied out
@@ -262,6 +284,7 @@ void Participant::writeForces(const InterfaceForces& forces) {
   s.time = startTime_ + static_cast<double>(window_) * windowSize_;
   s.reactionX = forces.reactionX;
   s.reactionY = forces.reactionY;
+  s.iteration = iteration_;
   InterfaceForcesView v = view(forces);
   v.window = s.window;
   v.time = s.time;
@@ -272,13 +295,56 @@ void Participant::writeForces(const InterfaceForces& forces) {
   s.waitSeconds = sinceLast_.waitSeconds;
   if (!channel_->sendForces(s, v)) failValues(v, local);  // from the arrays where they are
   noteExchange();
-  windowDone();
+  if (implicit_)
+    awaitVerdict();
+  else
+    windowDone();
 }
 
 void Participant::windowDone() {
   ++window_;
+  iteration_ = 0;
   elapsedInWindow_ = 0;
   phase_ = window_ >= windows_ ? Phase::Done : Phase::WindowStart;
+}
+
+void Participant::expectWindow(const char* what, std::uint64_t window,
+                               std::uint32_t iteration) const {
+  if (window != window_)
+    throw CouplingError(std::string(what) + " from the coupler: window " + std::to_string(window) +
+                        ", expected " + std::to_string(window_));
+  if (iteration != iteration_)
+    throw CouplingError(std::string(what) + " from the coupler: window " + std::to_string(window) +
+                        " iteration " + std::to_string(iteration) + ", expected iteration " +
+                        std::to_string(iteration_));
+}
+
+void Participant::awaitVerdict() {
+  Received r;
+  receiveInto(&r, v1::Envelope::kIterationVerdict, "IterationVerdict", options_.timeoutSeconds);
+  const auto& v = r.envelope.iteration_verdict();
+  expectWindow("IterationVerdict", v.window(), v.iteration());
+  noteExchange();
+  if (v.accepted()) {
+    windowDone();
+    return;
+  }
+  // Redo the window from its start: the solver loads what it saved there.
+  ++iteration_;
+  elapsedInWindow_ = 0;
+  phase_ = Phase::WindowStart;
+}
+
+bool Participant::requiresWritingCheckpoint() const {
+  return implicit_ && phase_ == Phase::WindowStart && iteration_ == 0;
+}
+
+bool Participant::requiresReadingCheckpoint() const {
+  return implicit_ && phase_ == Phase::WindowStart && iteration_ > 0;
+}
+
+bool Participant::isStateFinal() const {
+  return !implicit_ || phase_ == Phase::Done || (phase_ == Phase::WindowStart && iteration_ == 0);
 }
 
 void Participant::advance(double dt) {
@@ -320,7 +386,9 @@ void Participant::advance(double dt) {
   }
   if (elapsedInWindow_ >= windowSize_ * (1 - kWindowTolerance)) {
     elapsedInWindow_ = windowSize_;
-    if (options_.role == Role::Fluid)
+    // The fluid writes its forces at the window's end; in an implicit scheme the solid writes
+    // its end state there.
+    if (options_.role == Role::Fluid || implicit_)
       phase_ = Phase::WindowComplete;
     else
       windowDone();
@@ -340,7 +408,7 @@ std::string Participant::restartPath() const {
 }
 
 bool Participant::isCheckpointDue() const {
-  return phase_ == Phase::WindowStart && checkpointEvery_ > 0 && window_ > 0 &&
+  return phase_ == Phase::WindowStart && iteration_ == 0 && checkpointEvery_ > 0 && window_ > 0 &&
          window_ % checkpointEvery_ == 0 && window_ != restartWindow_ &&
          checkpointSentFor_ != window_;
 }

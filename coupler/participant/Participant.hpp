@@ -20,6 +20,44 @@
 //     s.step(dt); p.advance(dt);                  p.finalize();
 //   }
 //   p.finalize();
+//
+// Parallel explicit: the same loops and calls; the solid's forces of window n are then the
+// fluid's of window n-1 (of window 0 in window 0), which the coupler has at once.
+//
+// Implicit schemes (serial_implicit, parallel_implicit): the coupler may have a window redone
+// from its start until it accepts it; the library tells the solver when to save its state
+// (preCICE's checkpoints, here in memory) and when to load it again. Iteration k of window n:
+//   solid:  writeState(state at t_n); forces = readForces(); step to t_n+1;
+//           writeState(state at t_n+1, same ids and order)   -> waits for the coupler's verdict
+//   fluid:  state = readState(); step to t_n+1; writeForces() -> waits for the verdict
+// Accepted: the next window starts (requiresWritingCheckpoint()). Not accepted: the window
+// starts again, iteration() + 1, the window clock reset (time() is t_n), and
+// requiresReadingCheckpoint() says to load the state saved at t_n first. In iterations > 0
+// the fluid's state moves each structure particle from its position at t_n in a straight line
+// to the coupler's estimate of its position at t_n+1: vx, vy are (x_end - x_n) / window.
+//
+// Solid loop:                                   Fluid loop:
+//   p.initialize();                               p.initialize();
+//   while (p.isCouplingOngoing()) {               while (p.isCouplingOngoing()) {
+//     if (p.requiresWritingCheckpoint())            if (p.requiresWritingCheckpoint())
+//       s.saveState(saved);                           s.saveState(saved);
+//     if (p.isWindowStart()) {                      if (p.isWindowStart()) s.setStructure(p.readState());
+//       p.writeState(s.interfaceState());           double dt = std::min(p.maxTimeStepSize(), s.dt());
+//       s.setFluidForces(p.readForces());           s.step(dt); p.advance(dt);
+//     }                                             if (p.isWindowComplete()) {
+//     double dt = std::min(p.maxTimeStepSize(),       p.writeForces(s.structureForces());
+//                          s.stableTimeStep());       if (p.requiresReadingCheckpoint())
+//     s.step(dt); p.advance(dt);                        s.restoreState(saved);
+//     if (p.isWindowComplete()) {                   }
+//       p.writeState(s.interfaceState(ids));      }
+//       if (p.requiresReadingCheckpoint())        p.finalize();
+//         s.restoreState(saved);
+//     }
+//   }
+//   p.finalize();
+// Output (frames, time series) only where isStateFinal(): a state of a window that may still
+// be redone is not written. The same loops run every scheme: in an explicit scheme the
+// checkpoint calls are false, isWindowComplete() is the fluid's only, isStateFinal() true.
 #include <chrono>
 #include <functional>
 #include <memory>
@@ -51,6 +89,11 @@ struct ParticipantOptions {
   /// started without its coupler does not sit silent for connect_timeout). Empty: not told.
   std::function<void(const std::string&)> onWaiting;
   double waitingReportSeconds = 5;
+  /// This side can redo a window (requiresWritingCheckpoint()/requiresReadingCheckpoint()):
+  /// the implicit schemes need it, and the coupler refuses a side that cannot for them,
+  /// with `noWindowIterationsReason` (why not) in its message.
+  bool supportsWindowIterations = false;
+  std::string noWindowIterationsReason;
 };
 
 /// Compute and wait time, as measured by the participant.
@@ -82,7 +125,9 @@ class Participant {
   /// The window's time has been reached (fluid: write the forces now).
   bool isWindowComplete() const;
 
-  /// Solid: sends the interface state at the start of the window.
+  /// Solid: sends the interface state at the start of the window; in an implicit scheme also
+  /// at its end (isWindowComplete()), of the same ids in the same order, and then waits for
+  /// the coupler's verdict on the iteration (see requiresReadingCheckpoint()).
   void writeState(const InterfaceState& state);
   /// Solid: the fluid's forces for this window (ids and order of the state just written).
   InterfaceForces readForces();
@@ -92,12 +137,32 @@ class Participant {
   /// length is unchanged (no allocation). What the coupled solvers call each window.
   void readForces(InterfaceForces& into);
   void readState(InterfaceState& into);
-  /// Fluid: sends the window-averaged forces, in the ids and order of readState().
+  /// Fluid: sends the window-averaged forces, in the ids and order of readState(); in an
+  /// implicit scheme then waits for the coupler's verdict on the iteration.
   void writeForces(const InterfaceForces& forces);
   /// Moves time on by dt (at most maxTimeStepSize()). Every heartbeat interval it also sends a
   /// Heartbeat and looks (without waiting) for a Stop from the coupler; a coupler silent for
   /// longer than the timeout is taken for dead (PeerError), so a computing side stops too.
   void advance(double dt);
+
+  // ---- implicit schemes: redoing a window (Welcome.scheme *_implicit) ----------------------
+  /// The scheme iterates windows (serial_implicit, parallel_implicit).
+  bool isImplicit() const { return implicit_; }
+  /// At the start of a window's first iteration of an implicit scheme: save the solver's state
+  /// now (in memory), before this window's data calls. False in an explicit scheme.
+  bool requiresWritingCheckpoint() const;
+  /// The coupler did not accept the window just computed: load the state saved at its start
+  /// now, before this iteration's data calls. The library has reset its window clock (time()
+  /// is the window's start) and counts iteration() up. True until that data call.
+  bool requiresReadingCheckpoint() const;
+  /// The window's iteration: 0, 1, ... (always 0 in an explicit scheme).
+  std::uint32_t iteration() const { return iteration_; }
+  /// Welcome.max_iterations (0 in an explicit scheme).
+  std::uint32_t maxIterations() const { return maxIterations_; }
+  /// The solver's state now is final: no iteration will redo it. Write output (frames, time
+  /// series) only then. Always in an explicit scheme; in an implicit one at the start of a
+  /// window's first iteration (the state accepted with the window before) and after the last.
+  bool isStateFinal() const;
 
   // ---- checkpoint and restart (Welcome.checkpoint_every, restart_window) --------------------
   /// After initialize(): this run continues from the checkpoint of window restartWindow(); load
@@ -126,6 +191,10 @@ class Participant {
   /// extend the deadline, Stop and Error throw, another body than `expectedBody` throws.
   void receiveInto(void* received, int expectedBody, const char* what, double timeoutSeconds);
   void windowDone();
+  /// The coupler's IterationVerdict on this iteration: the next window, or this one again.
+  void awaitVerdict();
+  /// Throws CouplingError unless a message `what` of (window, iteration) is for this one.
+  void expectWindow(const char* what, std::uint64_t window, std::uint32_t iteration) const;
   /// Adds the calling thread's CPU time since the last mark to the compute time; marks now.
   void countCompute();
   void noteExchange();
@@ -137,6 +206,8 @@ class Participant {
   Phase phase_ = Phase::Created;
   double windowSize_ = 0, startTime_ = 0, endTime_ = 0;
   std::uint64_t windows_ = 0, window_ = 0;
+  bool implicit_ = false;
+  std::uint32_t iteration_ = 0, maxIterations_ = 0;
   double elapsedInWindow_ = 0;
   double heartbeatSeconds_ = 0;
   std::chrono::steady_clock::time_point lastHeard_;  // last message from the coupler

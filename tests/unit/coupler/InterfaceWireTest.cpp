@@ -76,6 +76,8 @@ std::string encode(const InterfaceState& s, std::uint64_t sequence, double compu
   sc.finalWindow = s.finalWindow;
   sc.computeSeconds = compute;
   sc.waitSeconds = wait;
+  sc.iteration = s.iteration;
+  sc.windowEnd = s.windowEnd;
   BulkEncoder enc(kProtocolVersion, sequence, sc, view(s));
   std::string out(enc.size(), '\0');
   enc.write(out.data());
@@ -105,6 +107,8 @@ void expectSameAsProtobuf(const std::string& bytes, const BulkMessage& b) {
     EXPECT_EQ(b.scalars.finalWindow, m.final_window());
     EXPECT_EQ(bits(b.scalars.computeSeconds), bits(m.compute_s()));
     EXPECT_EQ(bits(b.scalars.waitSeconds), bits(m.wait_s()));
+    EXPECT_EQ(b.scalars.iteration, m.iteration());
+    EXPECT_EQ(b.scalars.windowEnd, m.window_end());
     EXPECT_TRUE(sameIds(b.ids, m.ids()));
     EXPECT_TRUE(same(b.arrays[0], m.x()));
     EXPECT_TRUE(same(b.arrays[1], m.y()));
@@ -120,6 +124,7 @@ void expectSameAsProtobuf(const std::string& bytes, const BulkMessage& b) {
     EXPECT_EQ(bits(b.scalars.reactionY), bits(m.reaction_y()));
     EXPECT_EQ(bits(b.scalars.computeSeconds), bits(m.compute_s()));
     EXPECT_EQ(bits(b.scalars.waitSeconds), bits(m.wait_s()));
+    EXPECT_EQ(b.scalars.iteration, m.iteration());
     EXPECT_TRUE(sameIds(b.ids, m.ids()));
     EXPECT_TRUE(same(b.arrays[0], m.fx()));
     EXPECT_TRUE(same(b.arrays[1], m.fy()));
@@ -164,6 +169,19 @@ TEST(InterfaceWire, EncoderWritesProtobufsBytes) {
     s.finalWindow = true;
     EXPECT_EQ(unpadSequence(encode(s, 1, 0.0, -0.0)),
               envelopeOf(s, 1, 0.0, -0.0).SerializeAsString());
+    // An implicit scheme's fields: the iteration (a varint of one and of two bytes) and the
+    // window-end flag, after wait_s in field order as protobuf writes them.
+    for (std::uint32_t iteration : {3u, 300u}) {
+      s.iteration = iteration;
+      s.windowEnd = true;
+      const std::string implicitBytes = encode(s, 5, 0.25, 0.5);
+      EXPECT_EQ(unpadSequence(implicitBytes), envelopeOf(s, 5, 0.25, 0.5).SerializeAsString());
+      BulkMessage read;
+      ASSERT_TRUE(readBulk(implicitBytes.data(), implicitBytes.size(), read));
+      EXPECT_EQ(read.scalars.iteration, iteration);
+      EXPECT_TRUE(read.scalars.windowEnd);
+      expectSameAsProtobuf(implicitBytes, read);
+    }
   }
   InterfaceForces f;
   f.ids = {3, -7, 1LL << 50};
@@ -188,6 +206,16 @@ TEST(InterfaceWire, EncoderWritesProtobufsBytes) {
   toMessage(f, *e.mutable_forces());
   e.mutable_forces()->set_compute_s(2.0);
   EXPECT_EQ(unpadSequence(got), e.SerializeAsString());
+  sc.iteration = 7;
+  BulkEncoder iterated(kProtocolVersion, 78, sc, view(f));
+  std::string gotIterated(iterated.size(), '\0');
+  iterated.write(gotIterated.data());
+  e.set_sequence(78);
+  e.mutable_forces()->set_iteration(7);
+  EXPECT_EQ(unpadSequence(gotIterated), e.SerializeAsString());
+  BulkMessage readIterated;
+  ASSERT_TRUE(readBulk(gotIterated.data(), gotIterated.size(), readIterated));
+  EXPECT_EQ(readIterated.scalars.iteration, 7u);
   // The padded sequence: any value below 2^35 in kSequenceBytes bytes, a larger one as long as
   // it needs; protobuf reads each as the value.
   for (std::uint64_t sequence : {std::uint64_t{1}, std::uint64_t{127}, std::uint64_t{128},
