@@ -33,6 +33,11 @@ from schema import ConfigError  # noqa: E402
 
 log = logging.getLogger("lammps_solid")
 
+# Why this solid cannot take part in an implicit scheme (shown in the coupler's refusal).
+NO_WINDOW_ITERATIONS = ("lammps_solid.py cannot redo a coupling window: it has no in-memory "
+                        "save and restore of the LAMMPS state (positions, velocities, bond and "
+                        "fix state) at a window's start")
+
 
 class SolidWriter:
     """DIR/solid_lammps.h5: /series (one row per window, flushed) and /frames/NNNNNN, with
@@ -163,8 +168,12 @@ def run(args) -> int:
     wall0 = time.perf_counter()
     options = participant_options(args.case, run_dir)
     try:
+        # The implicit schemes redo a window from its start; this driver cannot put LAMMPS back
+        # to the saved state there (its neighbour lists, fix and velocity-Verlet state live in
+        # the library), so the coupler refuses it for them, naming this reason.
         with Participant(args.name, "solid", program="lammps_solid.py (LAMMPS "
-                         f"{engine.lmp.version()})", **options) as p:
+                         f"{engine.lmp.version()})", supports_window_iterations=False,
+                         no_window_iterations_reason=NO_WINDOW_ITERATIONS, **options) as p:
             p.initialize()
             substeps = engine.set_time_step(p.window_size)
             log.info("%d windows of %g s, %d LAMMPS steps of %.4g s each", p.windows,

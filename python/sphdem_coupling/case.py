@@ -80,7 +80,12 @@ class CouplingSettings:
 
 # fluid_program / solid_program: a program name or any command line (only run_coupled.sh
 # reads them).
-_COUPLING_CHOICES = {"scheme": ("serial_explicit", "parallel_explicit")}
+_COUPLING_CHOICES = {"scheme": ("serial_explicit", "parallel_explicit", "serial_implicit",
+                                "parallel_implicit")}
+
+
+# [coupling.*] tables only the coupler reads.
+_COUPLING_TABLES = ("implicit", "acceleration")
 
 
 def _check_type(where: str, key: str, value: Any, default: Any) -> Any:
@@ -103,6 +108,11 @@ def coupling_settings(case: Mapping[str, Any], path: str = "case") -> CouplingSe
     fields = {f.name: f for f in dataclasses.fields(s)}
     where = f"{path}: [coupling]"
     for key, value in section.items():
+        if key in _COUPLING_TABLES:
+            # The coupler's own (the implicit schemes' limits and acceleration): it checks them.
+            if not isinstance(value, dict):
+                raise CaseError(f"{where}: '{key}' must be a table ([coupling.{key}])")
+            continue
         if key not in fields:
             raise CaseError(f"{where}: unknown key '{key}'.{did_you_mean(key, fields)} Valid keys: "
                             + ", ".join(fields) + ".")

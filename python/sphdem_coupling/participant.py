@@ -18,11 +18,23 @@ Solid loop:                                       Fluid loop:
       step(dt); p.advance(dt)                           if p.is_window_complete():
   p.finalize()                                              p.write_forces(s.ids, fx, fy, rx, ry)
                                                     p.finalize()
+
+Implicit schemes (Welcome.scheme "serial_implicit", "parallel_implicit"; proto/README.md §3):
+the coupler may have a window redone until it accepts it. The same loops, plus
+  at a window start:  if p.requires_writing_checkpoint(): save the solver's state (memory)
+                      if p.requires_reading_checkpoint(): load it (time() is the window start)
+  solid, at the window's end (p.is_window_complete()): p.write_state(...) of the same ids in
+  the same order (the state at t_n+1); fluid: p.write_forces(...) as before. Both then wait for
+  the coupler's IterationVerdict. Write output only where p.is_state_final(). A side made
+  without supports_window_iterations=True is refused for these schemes at the handshake, with
+  no_window_iterations_reason in the coupler's message.
 """
 from __future__ import annotations
 
 import enum
 import time as _time
+
+import numpy as np
 
 from . import interface
 from ._proto import pb
@@ -75,7 +87,9 @@ class Participant:
 
     def __init__(self, name: str, role: str, endpoint: str, case_hash: str,
                  timeout_s: float = 5.0, connect_timeout_s: float = 60.0,
-                 program: str = "sphdem_coupling (python)"):
+                 program: str = "sphdem_coupling (python)",
+                 supports_window_iterations: bool = False,
+                 no_window_iterations_reason: str = ""):
         if role not in ("fluid", "solid"):
             raise CouplingError(f"Participant '{name}': role must be 'fluid' or 'solid', got {role!r}")
         for key, value in (("timeout_s", timeout_s), ("connect_timeout_s", connect_timeout_s)):
@@ -89,6 +103,11 @@ class Participant:
         self.connect_timeout_s = float(connect_timeout_s)
         self.heartbeat_interval_s = 0.0
         self.program = program
+        self.supports_window_iterations = bool(supports_window_iterations)
+        self.no_window_iterations_reason = str(no_window_iterations_reason)
+        self.implicit = False
+        self.max_iterations = 0
+        self._iteration = 0
         self._channel: Channel | None = None
         self._phase = Phase.CREATED
         self.window_size = 0.0
@@ -116,6 +135,9 @@ class Participant:
         e.hello.role = pb.ROLE_FLUID if self.role == "fluid" else pb.ROLE_SOLID
         e.hello.case_hash = self.case_hash
         e.hello.program = self.program
+        e.hello.supports_window_iterations = self.supports_window_iterations
+        if not self.supports_window_iterations:
+            e.hello.no_window_iterations_reason = self.no_window_iterations_reason
         self._channel.send(e)
         w = self._receive("welcome", "Welcome", self.connect_timeout_s).welcome
         if not (w.window_size > 0) or not (w.end_time > w.start_time) or w.windows == 0:
@@ -125,10 +147,20 @@ class Participant:
         self.start_time = w.start_time
         self.end_time = w.end_time
         self.windows = w.windows
+        self.implicit = w.scheme in ("serial_implicit", "parallel_implicit")
+        self.max_iterations = w.max_iterations
+        if self.implicit and not self.supports_window_iterations:
+            raise CouplingError(f"Participant '{self.name}': the coupler runs the implicit scheme "
+                                f"{w.scheme!r}, which redoes windows, and this side said it "
+                                "cannot (supports_window_iterations is False)")
+        if self.implicit and self.max_iterations == 0:
+            raise CouplingError(f"Participant '{self.name}': invalid Welcome: scheme {w.scheme!r} "
+                                "with max_iterations 0")
         if w.timeout_s > 0:
             self.timeout_s = w.timeout_s
         self.heartbeat_interval_s = w.heartbeat_interval_s  # 0: the coupler wants none
         self._window = 0
+        self._iteration = 0
         self._elapsed = 0.0
         self._phase = Phase.WINDOW_START
         self._note_exchange()
@@ -155,18 +187,44 @@ class Participant:
         """The window's time has been reached (fluid: write the forces now)."""
         return self._phase is Phase.WINDOW_COMPLETE
 
+    # --- implicit schemes: redoing a window --------------------------------------------------
+    def iteration(self) -> int:
+        """The window's iteration: 0, 1, ... (always 0 in an explicit scheme)."""
+        return self._iteration
+
+    def requires_writing_checkpoint(self) -> bool:
+        """At the start of a window's first iteration of an implicit scheme: save the state now."""
+        return self.implicit and self._phase is Phase.WINDOW_START and self._iteration == 0
+
+    def requires_reading_checkpoint(self) -> bool:
+        """The coupler did not accept the window: load the state saved at its start now."""
+        return self.implicit and self._phase is Phase.WINDOW_START and self._iteration > 0
+
+    def is_state_final(self) -> bool:
+        """No iteration will redo the state now: output may be written."""
+        return (not self.implicit or self._phase is Phase.DONE or
+                (self._phase is Phase.WINDOW_START and self._iteration == 0))
+
     @property
     def timing(self) -> Timing:
         return Timing(self._total.compute_s, self._total.wait_s)
 
     # --- the solid's calls -----------------------------------------------------------------
     def write_state(self, ids, x, y, vx, vy, radius) -> None:
-        """Solid: sends the interface state at the start of the window (parallel arrays)."""
+        """Solid: sends the interface state at the start of the window (parallel arrays); in an
+        implicit scheme also at its end (is_window_complete()), of the same ids in the same
+        order, and then waits for the coupler's verdict on the iteration."""
         self._require_role("solid", "write_state()")
-        self._expect(Phase.WINDOW_START, "write_state()")
+        window_end = self.implicit and self._phase is Phase.WINDOW_COMPLETE
+        if not window_end:
+            self._expect(Phase.WINDOW_START, "write_state()")
         source = f"local solid ({self.name})"
         s = interface.make_state(ids, x, y, vx, vy, radius, source)
         interface.validate_state(s, source)
+        if window_end and not np.array_equal(s.ids, self._state_ids):
+            raise CouplingError(f"Participant '{self.name}': write_state() at the end of window "
+                                f"{self._window} with other ids than at its start: the end state "
+                                "must be of the window's interface particles, in their order")
         e = pb.Envelope()
         m = e.state
         m.window = self._window
@@ -177,8 +235,14 @@ class Participant:
         m.vx.extend(s.vx.tolist())
         m.vy.extend(s.vy.tolist())
         m.radius.extend(s.radius.tolist())
+        m.iteration = self._iteration
+        m.window_end = window_end
         self._stamp(m)
         self._channel.send(e)
+        if window_end:
+            self._note_exchange()
+            self._await_verdict()
+            return
         self._state_ids = s.ids
         self._phase = Phase.AWAIT_FORCES
 
@@ -193,9 +257,7 @@ class Participant:
                             fy=interface.as_reals(m.fy, "fy", "InterfaceForces", "coupler"),
                             reaction_x=m.reaction_x, reaction_y=m.reaction_y, window=m.window,
                             time=m.time, final_window=m.final_window)
-        if f.window != self._window:
-            raise CouplingError(f"InterfaceForces from the coupler: window {f.window}, expected "
-                                f"{self._window}")
+        self._expect_window("InterfaceForces", f.window, m.iteration)
         interface.validate_forces(f, self._state_ids, "coupler")
         self._phase = Phase.STEPPING
         return f
@@ -211,9 +273,7 @@ class Participant:
                            x=r(m.x, "x"), y=r(m.y, "y"), vx=r(m.vx, "vx"), vy=r(m.vy, "vy"),
                            radius=r(m.radius, "radius"), window=m.window, time=m.time,
                            final_window=m.final_window)
-        if s.window != self._window:
-            raise CouplingError(f"InterfaceState from the coupler: window {s.window}, expected "
-                                f"{self._window}")
+        self._expect_window("InterfaceState", s.window, m.iteration)
         interface.validate_state(s, "coupler")
         self._state_ids = s.ids
         self._phase = Phase.STEPPING
@@ -238,10 +298,14 @@ class Participant:
         m.fy.extend(f.fy.tolist())
         m.reaction_x = f.reaction_x
         m.reaction_y = f.reaction_y
+        m.iteration = self._iteration
         self._stamp(m)
         self._channel.send(e)
         self._note_exchange()
-        self._window_done()
+        if self.implicit:
+            self._await_verdict()
+        else:
+            self._window_done()
 
     # --- both ------------------------------------------------------------------------------
     def advance(self, dt: float) -> None:
@@ -257,7 +321,9 @@ class Participant:
             self.heartbeat()
         if self._elapsed >= self.window_size * (1 - _WINDOW_TOLERANCE):
             self._elapsed = self.window_size
-            if self.role == "fluid":
+            # The fluid writes its forces at the window's end; in an implicit scheme the solid
+            # writes its end state there.
+            if self.role == "fluid" or self.implicit:
                 self._phase = Phase.WINDOW_COMPLETE
             else:
                 self._window_done()
@@ -338,8 +404,29 @@ class Participant:
 
     def _window_done(self) -> None:
         self._window += 1
+        self._iteration = 0
         self._elapsed = 0.0
         self._phase = Phase.DONE if self._window >= self.windows else Phase.WINDOW_START
+
+    def _expect_window(self, what: str, window: int, iteration: int) -> None:
+        if window != self._window:
+            raise CouplingError(f"{what} from the coupler: window {window}, expected "
+                                f"{self._window}")
+        if iteration != self._iteration:
+            raise CouplingError(f"{what} from the coupler: window {window} iteration {iteration}, "
+                                f"expected iteration {self._iteration}")
+
+    def _await_verdict(self) -> None:
+        """The coupler's IterationVerdict on this iteration: the next window, or this one again."""
+        v = self._receive("iteration_verdict", "IterationVerdict", self.timeout_s).iteration_verdict
+        self._expect_window("IterationVerdict", v.window, v.iteration)
+        self._note_exchange()
+        if v.accepted:
+            self._window_done()
+            return
+        self._iteration += 1
+        self._elapsed = 0.0
+        self._phase = Phase.WINDOW_START
 
     def _receive(self, expected: str, what: str, timeout_s: float):
         """The next message for us within `timeout_s` of silence: any message (a Heartbeat too)

@@ -221,3 +221,93 @@ class RealCouplerTest(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+def run_implicit_solid(options, accepted, loads):
+    """The solid of tests/unit/coupler/ImplicitSchemeTest.cpp: v' = v + F dt / m, x' = x + v' dt,
+    its state saved and loaded as the library asks."""
+    p = Participant("py_solid", "solid", supports_window_iterations=True, **options)
+    with p:
+        p.initialize()
+        ids = np.array([7, 3, 11])
+        x, v = np.array([0.01, 0.02, 0.03]), np.array([0.5, -0.5, 1.0])
+        saved = None
+        while p.is_coupling_ongoing():
+            if p.requires_writing_checkpoint():
+                saved = (x.copy(), v.copy())
+            if p.requires_reading_checkpoint():
+                x, v = saved[0].copy(), saved[1].copy()
+                loads.append(p.window())
+            if p.is_window_start():
+                p.write_state(ids, x, np.zeros(3), v, np.zeros(3), np.full(3, 5e-3))
+                f = p.read_forces()
+            p.advance(min(p.max_time_step_size(), p.window_size / 2))
+            if p.is_window_complete():
+                v = v + f.fx * p.window_size / 1.0
+                x = x + v * p.window_size
+                p.write_state(ids, x, np.zeros(3), v, np.zeros(3), np.full(3, 5e-3))
+                if p.is_state_final():
+                    accepted.append(x[0])
+        time.sleep(GOODBYE_GRACE_S)
+        p.finalize()
+
+
+def run_implicit_fluid(options, k=2.0e6):
+    """F = -k (x + vx dt): a spring on the end position the fluid is given."""
+    p = Participant("py_fluid", "fluid", supports_window_iterations=True, **options)
+    with p:
+        p.initialize()
+        while p.is_coupling_ongoing():
+            if p.is_window_start():
+                s = p.read_state()
+            p.advance(min(p.max_time_step_size(), p.window_size / 3))
+            if p.is_window_complete():
+                fx = -k * (s.x + s.vx * p.window_size)
+                p.write_forces(s.ids, fx, np.zeros(len(s)), -fx.sum(), 0.0)
+        p.finalize()
+
+
+@unittest.skipIf(coupler_binary() is None, "SPHDEM_COUPLER is not set (ctest sets it)")
+class RealCouplerImplicitTest(unittest.TestCase):
+    """serial_implicit with Python sides (the same case file as RealCouplerTest)."""
+    setUp = RealCouplerTest.setUp
+    tearDown = RealCouplerTest.tearDown
+    start = RealCouplerTest.start
+    IMPLICIT = ('scheme = "serial_implicit"\n\n[coupling.implicit]\nmax_iterations = 30\n'
+                'displacement_absolute = 1e-14\ndisplacement_relative = 1e-10\n'
+                'force_absolute = 1e-8\nforce_relative = 1e-10\n\n'
+                '[coupling.acceleration]\nmethod = "iqn_ils"\nrelaxation = 0.3\n')
+
+    def test_python_sides_iterate_windows_to_the_implicit_answer(self):
+        coupler, options = self.start(extra=self.IMPLICIT)
+        with coupler:
+            accepted, loads = [], []
+            solid = Worker(lambda: run_implicit_solid(options, accepted, loads))
+            fluid = Worker(lambda: run_implicit_fluid(options))
+            solid.start()
+            fluid.start()
+            solid.outcome()
+            fluid.outcome()
+            self.assertEqual(coupler.wait(), 0, coupler.output())
+        # c = k dt^2 / m = 2: d = (dt v - c x) / (1 + c), window by window.
+        x, v, c, dt = 0.01, 0.5, 2.0, WINDOW
+        for n in range(WINDOWS):
+            d = (dt * v - c * x) / (1 + c)
+            v += -2.0e6 * (x + d) * dt
+            x += d
+            self.assertAlmostEqual(accepted[n] / x, 1.0, places=8)
+        with h5py.File(os.path.join(self.run_dir, "coupling.h5"), "r") as h5:
+            iterations = h5["windows/iterations"][:]
+        self.assertTrue(np.all(iterations > 1))
+        self.assertEqual(len(loads), int(np.sum(iterations - 1)))
+
+    def test_a_side_that_cannot_redo_windows_is_refused_with_its_reason(self):
+        coupler, options = self.start(extra=self.IMPLICIT)
+        with coupler:
+            p = Participant("py_solid", "solid", no_window_iterations_reason="no saved state",
+                            **options)
+            with self.assertRaisesRegex(CouplingError, r"redoes a window until it converges.*"
+                                                       r"no saved state"):
+                p.initialize()
+            p.close()
+            self.assertNotEqual(coupler.wait(), 0)
