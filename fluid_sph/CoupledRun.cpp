@@ -36,6 +36,7 @@ RunResult runCoupled(const std::string& path, const RunOptions& options) {
   auto participantOptions =
       coupling::participantOptions(file, coupling::Role::Fluid, "fluid_sph", dir);
   participantOptions.supportsCheckpoints = true;
+  participantOptions.supportsWindowIterations = true;
   coupling::Participant participant(participantOptions);
   std::unique_ptr<output::FrameWriter> writer;
   output::PeriodicSchedule frames(os.frameInterval), probes(fp.probeInterval);
@@ -53,6 +54,20 @@ RunResult runCoupled(const std::string& path, const RunOptions& options) {
     a.put("run.max_density_fluctuation", maxFluct);
     a.write(participant.checkpointPath());
     participant.checkpointWritten();
+  };
+  // Implicit schemes: the state at the window's start, in memory, loaded again whenever the
+  // coupler has the window redone (Participant.hpp); the same members as a checkpoint file,
+  // so a redone window repeats the first one's bits for the same input.
+  checkpoint::StateArchive windowStart;
+  auto saveWindowStart = [&] {
+    solver.saveState(windowStart);
+    windowStart.put("run.probes_next", probes.next());
+    windowStart.put("run.max_density_fluctuation", maxFluct);
+  };
+  auto loadWindowStart = [&] {
+    solver.restoreState(windowStart);
+    probes.resumeAt(windowStart.getDouble("run.probes_next"));
+    maxFluct = windowStart.getDouble("run.max_density_fluctuation");
   };
   try {
     participant.initialize();
@@ -73,13 +88,17 @@ RunResult runCoupled(const std::string& path, const RunOptions& options) {
     }
     while (participant.isCouplingOngoing()) {
       if (participant.isCheckpointDue()) saveCheckpoint();
+      if (participant.requiresWritingCheckpoint()) saveWindowStart();
+      if (participant.requiresReadingCheckpoint()) loadWindowStart();
       if (participant.isWindowStart()) {
         // 2. The solid's interface particles at t_n become the moving boundary particles.
         participant.readState(state);  // into last window's arrays
         solver.setStructureParticles(state.ids, state.x, state.y, state.vx, state.vy,
                                      state.radius);
       }
-      if (writer && frames.due(solver.time())) writeFrame(*writer, solver);
+      // A state a later iteration may redo is not written (always final in an explicit scheme).
+      if (writer && participant.isStateFinal() && frames.due(solver.time()))
+        writeFrame(*writer, solver);
       if (probes.due(solver.time())) {
         maxFluct = std::max(maxFluct, solver.maxDensityFluctuation());
       }

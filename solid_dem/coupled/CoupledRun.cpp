@@ -25,6 +25,11 @@ struct Series {
     f("series.t", t), f("series.broken_bonds", brokenBonds), f("series.interface", interfaceSize);
     f("series.force_x", forceX), f("series.force_y", forceY), f("series.outside", outsideWalls);
   }
+  std::size_t size() const { return t.size(); }
+  /// Drops the samples after the first `n` (those of a window that is redone).
+  void truncate(std::size_t n) {
+    forEach([&](const char*, std::vector<double>& v) { v.resize(std::min(v.size(), n)); });
+  }
   void write(const std::string& path) const {
     std::ofstream o(path);
     if (!o) throw IoError(path + ": cannot be written");
@@ -87,6 +92,7 @@ RunSummary runCoupled(const SolidCase& c, const config::CaseFile& file,
   auto participantOptions =
       coupling::participantOptions(file, coupling::Role::Solid, "solid_dem", dir);
   participantOptions.supportsCheckpoints = true;
+  participantOptions.supportsWindowIterations = true;
   coupling::Participant participant(participantOptions);
   std::unique_ptr<SolidWriter> writer;
   output::PeriodicSchedule frames(c.output.frameInterval), samples(c.output.frameInterval / 5);
@@ -112,6 +118,42 @@ RunSummary runCoupled(const SolidCase& c, const config::CaseFile& file,
     a.write(participant.checkpointPath());
     participant.checkpointWritten();
   };
+  // Implicit schemes: the state at the window's start, in memory, loaded again whenever the
+  // coupler has the window redone (Participant.hpp): the solver (the same members as a
+  // checkpoint file, so a redone window repeats the first one's bits for the same forces) and
+  // the samples taken so far.
+  checkpoint::StateArchive windowStart;
+  std::size_t seriesAtStart = 0;
+  double samplesNextAtStart = 0;
+  auto saveWindowStart = [&] {
+    solver.saveState(windowStart);
+    seriesAtStart = series.size();
+    samplesNextAtStart = samples.next();
+  };
+  auto loadWindowStart = [&] {
+    solver.restoreState(windowStart);
+    series.truncate(seriesAtStart);
+    samples.resumeAt(samplesNextAtStart);
+  };
+  // The end state of a window: the particles of its start state, in its order (a bond broken
+  // inside the window changes the interface only from the next window on).
+  std::vector<std::size_t> indexOfId;
+  auto endState = [&] {
+    const auto& p = solver.particles();
+    if (indexOfId.empty()) {
+      std::int64_t largest = 0;
+      for (std::size_t i = 0; i < p.size(); ++i) largest = std::max(largest, p.id[i]);
+      indexOfId.assign(static_cast<std::size_t>(largest) + 1, p.size());
+      for (std::size_t i = 0; i < p.size(); ++i) indexOfId[static_cast<std::size_t>(p.id[i])] = i;
+    }
+    for (std::size_t k = 0; k < state.ids.size(); ++k) {
+      const std::size_t i = indexOfId[static_cast<std::size_t>(state.ids[k])];
+      state.x[k] = p.x(i);
+      state.y[k] = p.y(i);
+      state.vx[k] = p.vx[i];
+      state.vy[k] = p.vy[i];
+    }
+  };
   try {
     participant.initialize();
     if (participant.isRestart()) {
@@ -130,8 +172,11 @@ RunSummary runCoupled(const SolidCase& c, const config::CaseFile& file,
       writer = std::make_unique<SolidWriter>(dir + "/solid.h5", solver, c.caseSettings.name);
     }
     while (participant.isCouplingOngoing()) {
-      if (writer && frames.due(solver.time())) writer->write(solver);
+      if (participant.requiresReadingCheckpoint()) loadWindowStart();
+      // A state a later iteration may redo is not written (always final in an explicit scheme).
+      if (writer && participant.isStateFinal() && frames.due(solver.time())) writer->write(solver);
       if (participant.isCheckpointDue()) saveCheckpoint();
+      if (participant.requiresWritingCheckpoint()) saveWindowStart();
       if (participant.isWindowStart()) {
         // 1. The interface particles at t_n (the set changes when bonds break).
         solver.interfaceParticles(view);
@@ -159,6 +204,11 @@ RunSummary runCoupled(const SolidCase& c, const config::CaseFile& file,
       const double dt = coupledSubstep(participant.maxTimeStepSize(), solver.stableTimeStep());
       solver.step(dt);
       participant.advance(dt);
+      if (participant.isWindowComplete()) {
+        // Implicit schemes: the state at t_n+1 of this iteration, for the coupler to judge.
+        endState();
+        participant.writeState(state);
+      }
       if (solver.steps() % 1000 == 0) checkFinite(solver);
       progress.update(solver.time(), solver.steps());
     }
