@@ -38,7 +38,8 @@ class CouplingScheme {
   /// The [coupling] scheme name ("serial_explicit", ...), also Welcome.scheme.
   virtual std::string_view name() const = 0;
   /// Window n, from the sides' first messages of the window to its acceptance. Throws
-  /// CouplingError/PeerError (the Coupler then stops both sides).
+  /// CouplingError/PeerError, or NumericalError for an implicit window that did not converge
+  /// (the Coupler then stops both sides).
   virtual void runWindow(std::uint64_t n) = 0;
   /// After the last window: appends what the sides still owe before their Goodbye (the
   /// Coupler receives them with the Goodbyes, which may come between them), ...

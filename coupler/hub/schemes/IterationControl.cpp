@@ -79,7 +79,7 @@ Judgement IterationControl::judge(std::uint64_t n, double t, std::uint32_t k,
   const std::string what = std::string(head) + " ([coupling.implicit] max_iterations): " +
                            residualsText(report, options_);
   if (!options_.acceptAtMaxIterations)
-    throw CouplingError("coupler: " + what +
+    throw NumericalError("coupler: " + what +
                         "; on_max_iterations = \"stop\" ends the run (\"accept\" would go on)");
   spdlog::warn("{}; accepted (on_max_iterations = \"accept\")", what);
   j.accept = true;

@@ -8,8 +8,8 @@
 //   for k = 0, 1, ...:  run the sides;  j = judge(n, t, k, measured layout, input, output);
 //                       if (j.accept) { endWindow(x, x~); break; }   next(x, x~, x_next);
 //
-// judge() throws CouplingError at the limit when the case says stop, naming the window and
-// its residuals, and warns when it says accept.
+// judge() throws NumericalError at the limit when the case says stop (a run-time failure, exit
+// 1, not a peer's), naming the window and its residuals, and warns when it says accept.
 #include <memory>
 #include <span>
 #include <string>
