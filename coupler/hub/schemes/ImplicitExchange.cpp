@@ -44,7 +44,7 @@ Received ImplicitExchange::receiveWindowStart(std::uint64_t n, WindowRecord& w) 
   ctx_.checkpoints.commit(n, got, ctx_.recorder);
   Received in = std::move(got.back());
   const std::string solid = ctx_.link.label(Role::Solid);
-  checkStateMessage(in, n, solid);
+  checkStateMessage(in, n, solid, ctx_.clock);
   expectIteration(in.envelope.state().iteration(), 0, "InterfaceState", solid);
   expectWindowEnd(in, false, solid);
   w.solidCompute += in.envelope.state().compute_s();
@@ -57,7 +57,7 @@ void ImplicitExchange::receiveStartAgain(const WindowInterface& iface, std::uint
   const std::string solid = ctx_.link.label(Role::Solid);
   Received again = ctx_.link.receive(Role::Solid, v1::Envelope::kState,
                                      ofIteration("InterfaceState", k));
-  checkStateMessage(again, n, solid);
+  checkStateMessage(again, n, solid, ctx_.clock);
   expectIteration(again.envelope.state().iteration(), k, "InterfaceState", solid);
   expectWindowEnd(again, false, solid);
   iface.checkSameStart(again.stateView(), k, solid);
@@ -82,7 +82,7 @@ ImplicitExchange::Answers ImplicitExchange::receiveAnswers(std::uint64_t, std::u
 void ImplicitExchange::checkForces(const Received& out, const WindowInterface& iface,
                                    std::uint32_t k, WindowRecord& w) const {
   const std::string fluid = ctx_.link.label(Role::Fluid);
-  checkForcesMessage(out, iface.start().window, iface.start().ids, fluid);
+  checkForcesMessage(out, iface.start().window, iface.start().ids, fluid, ctx_.clock);
   expectIteration(out.envelope.forces().iteration(), k, "InterfaceForces", fluid);
   const InterfaceForcesView v = out.forcesView();
   if (out.bulk) validateValues(v, fluid);  // not relayed as it came: checked here
@@ -95,7 +95,7 @@ void ImplicitExchange::checkForces(const Received& out, const WindowInterface& i
 void ImplicitExchange::takeEnd(const Received& end, const WindowInterface& iface,
                                std::uint32_t k, std::span<double> d, WindowRecord& w) const {
   const std::string solid = ctx_.link.label(Role::Solid);
-  checkStateMessage(end, iface.start().window, solid);
+  checkStateMessage(end, iface.start().window, solid, ctx_.clock);
   expectIteration(end.envelope.state().iteration(), k, "InterfaceState", solid);
   expectWindowEnd(end, true, solid);
   const InterfaceStateView v = end.stateView();

@@ -7,13 +7,16 @@
 #include <string>
 
 #include "Channel.hpp"
+#include "schemes/CouplingScheme.hpp"
 
 namespace sphdem::coupling {
 
-/// An InterfaceState of window `n` from `from` ("solid (solid_dem)"). Throws CouplingError.
-void checkStateMessage(const Received& in, std::uint64_t n, const std::string& from);
-/// An InterfaceForces of window `n` from `from`, for the ids `ids` in their order.
+/// An InterfaceState of window `n` from `from` ("solid (solid_dem)"), its time t_n (t_n+1 for a
+/// state at the window's end) on `clock`. Throws CouplingError.
+void checkStateMessage(const Received& in, std::uint64_t n, const std::string& from,
+                       const WindowClock& clock);
+/// An InterfaceForces of window `n` from `from`, for the ids `ids` in their order, at t_n.
 void checkForcesMessage(const Received& out, std::uint64_t n, std::span<const std::int64_t> ids,
-                        const std::string& from);
+                        const std::string& from, const WindowClock& clock);
 
 }  // namespace sphdem::coupling

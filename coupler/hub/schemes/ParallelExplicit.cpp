@@ -39,7 +39,7 @@ void ParallelExplicit::closeWindow(std::uint64_t m, Received& out) {
   const auto& forces = out.envelope.forces();
   open_.fluidCompute = forces.compute_s();
   open_.fluidWait = forces.wait_s();
-  checkForcesMessage(out, m, state_.ids, ctx_.link.label(Role::Fluid));
+  checkForcesMessage(out, m, state_.ids, ctx_.link.label(Role::Fluid), ctx_.clock);
   const InterfaceForcesView v = out.forcesView();
   addForceBalance(open_, v);
   InterfaceForces f;
@@ -72,7 +72,7 @@ void ParallelExplicit::runWindow(std::uint64_t n) {
   open_.time = ctx_.clock.time(n);
   open_.solidCompute = in.envelope.state().compute_s();
   open_.solidWait = in.envelope.state().wait_s();
-  checkStateMessage(in, n, solid);
+  checkStateMessage(in, n, solid, ctx_.clock);
   const InterfaceStateView stateArrays = in.stateView();
   if (ctx_.recorder.wantsMessages())
     state_ = in.toState();

@@ -32,7 +32,7 @@ void SerialExplicit::runWindow(std::uint64_t n) {
   w.time = ctx_.clock.time(n);
   w.solidCompute = in.envelope.state().compute_s();
   w.solidWait = in.envelope.state().wait_s();
-  checkStateMessage(in, n, solid);
+  checkStateMessage(in, n, solid, ctx_.clock);
   // A frame passed on is gone: what is read from it comes first.
   const InterfaceStateView stateArrays = in.stateView();
   if (ctx_.recorder.wantsMessages()) state_ = in.toState();
@@ -45,7 +45,7 @@ void SerialExplicit::runWindow(std::uint64_t n) {
   relayStart = Clock::now();
   w.fluidCompute = out.envelope.forces().compute_s();
   w.fluidWait = out.envelope.forces().wait_s();
-  checkForcesMessage(out, n, *stateIds, fluid);
+  checkForcesMessage(out, n, *stateIds, fluid, ctx_.clock);
   const InterfaceForcesView forceArrays = out.forcesView();
   addForceBalance(w, forceArrays);
   if (ctx_.recorder.wantsMessages()) forces_ = out.toForces();
