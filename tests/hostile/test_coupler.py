@@ -164,6 +164,12 @@ class HostileParticipantsTest(unittest.TestCase):
         self.solid_sends(state_fields(window=4),
                          "InterfaceState from the solid is for window 4, expected 0")
 
+    def test_state_at_another_time(self):
+        # Window 0 starts at t = 0; a state that says 1 s was accepted silently before.
+        self.solid_sends(state_fields(time=1.0),
+                         "InterfaceState from the solid (fake_solid) for window 0 has time 1 s, "
+                         "expected 0 s")
+
     def test_forces_from_the_solid_out_of_order(self):
         fluid, solid = self.both_welcomed()
         solid.send(envelope("forces", **forces_fields()))
