@@ -9,6 +9,7 @@ add_library(sphdem_common
   checkpoint/StateArchive.cpp
   output/SeriesWriter.cpp
   output/FrameWriter.cpp
+  output/OutputSpec.cpp
   Progress.cpp
   Log.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/Version.cpp)

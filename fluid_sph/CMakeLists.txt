@@ -9,6 +9,7 @@ add_library(fluid_sph_lib
   FluidCheckpoint.cpp
   HealthCheck.cpp
   FluidRun.cpp
+  FluidOutput.cpp
   CoupledRun.cpp
   CaseCheck.cpp)
 target_include_directories(fluid_sph_lib PUBLIC ${PROJECT_SOURCE_DIR})

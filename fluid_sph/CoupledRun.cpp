@@ -77,10 +77,7 @@ RunResult runCoupled(const std::string& path, const RunOptions& options) {
       frames.resumeAt(a.getDouble("run.frames_next"));
       probes.resumeAt(a.getDouble("run.probes_next"));
       maxFluct = a.getDouble("run.max_density_fluctuation");
-      if (os.enabled)
-        writer = std::make_unique<output::FrameWriter>(
-            dir + "/fluid.h5",
-            output::FrameWriter::Resume{static_cast<int>(a.getInteger("run.frames_written"))});
+      writer = resumeFrameWriter(dir, fc, static_cast<int>(a.getInteger("run.frames_written")));
       spdlog::info("fluid (coupled): restarted from {} at t = {} s (step {})",
                    participant.restartPath(), solver.time(), solver.stepCount());
     } else {

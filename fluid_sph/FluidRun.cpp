@@ -33,18 +33,6 @@ std::string jsonList(const std::vector<double>& v) {
 
 }  // namespace
 
-void writeFrame(output::FrameWriter& w, const FluidSolver& s) {
-  const ParticleSet& p = s.particles();
-  w.beginFrame(s.time(), s.stepCount());
-  w.positions(p.x, p.y);
-  w.vector("velocity", p.vx, p.vy);
-  w.scalar("density", p.rho);
-  w.scalar("pressure", p.p);
-  w.scalar("id", std::span<const std::int64_t>(p.id));
-  w.scalar("kind", std::span<const std::int32_t>(p.kind));
-  w.endFrame();
-}
-
 std::string configReference() {
   config::CaseSettings c;
   config::OutputSettings o;
@@ -60,7 +48,9 @@ std::string configReference() {
 std::unique_ptr<output::FrameWriter> openFrameWriter(const std::string& dir, const FluidCase& c,
                                                      const FluidSolver& solver) {
   if (!c.output.enabled) return nullptr;
-  auto w = std::make_unique<output::FrameWriter>(dir + "/fluid.h5");
+  auto w = std::make_unique<output::FrameWriter>(
+      dir + "/fluid.h5", fluidOutputSpec(),
+      output::FrameWriterOptions{c.output.compression == "gzip", c.output.compressionLevel});
   w->setMetadata("program", "fluid_sph");
   w->setMetadata("case", c.caseSettings.name);
   w->setMetadata("particle_spacing", c.fluid.spacing);
@@ -69,6 +59,14 @@ std::unique_ptr<output::FrameWriter> openFrameWriter(const std::string& dir, con
   w->setMetadata("reference_density", c.fluid.referenceDensity);
   w->setMetadata("sound_speed", solver.eos().soundSpeed());
   return w;
+}
+
+std::unique_ptr<output::FrameWriter> resumeFrameWriter(const std::string& dir, const FluidCase& c,
+                                                       int keepFrames) {
+  if (!c.output.enabled) return nullptr;
+  return std::make_unique<output::FrameWriter>(
+      dir + "/fluid.h5", fluidOutputSpec(), output::FrameWriter::Resume{keepFrames},
+      output::FrameWriterOptions{c.output.compression == "gzip", c.output.compressionLevel});
 }
 
 FluidCase loadFluidCase(const std::string& path) {

@@ -9,11 +9,8 @@
 #include "common/config/CaseFile.hpp"
 #include "common/config/CaseSettings.hpp"
 #include "common/config/Schema.hpp"
+#include "fluid_sph/FluidOutput.hpp"
 #include "fluid_sph/FluidParams.hpp"
-
-namespace sphdem::output {
-class FrameWriter;
-}
 
 namespace sphdem::fluid {
 
@@ -48,13 +45,14 @@ FluidCase loadFluidCase(const std::string& path);
 std::unique_ptr<output::FrameWriter> openFrameWriter(const std::string& dir, const FluidCase& c,
                                                      const FluidSolver& solver);
 
+/// Restart: <dir>/fluid.h5 continued after its first `keepFrames` frames, or null when
+/// [output] enabled = false.
+std::unique_ptr<output::FrameWriter> resumeFrameWriter(const std::string& dir, const FluidCase& c,
+                                                       int keepFrames);
+
 /// Runs the case file at `path`. Writes <run dir>/fluid.h5, fluid.xmf, summary.json and a copy
 /// of the case. Throws ConfigError/IoError (user problems) and NumericalError.
 RunResult runCase(const std::string& path, const RunOptions& options);
-
-/// Writes the solver's current state as one frame (position, velocity, density, pressure, id,
-/// kind).
-void writeFrame(output::FrameWriter& w, const FluidSolver& s);
 
 /// The Markdown reference of the sections fluid_sph reads.
 std::string configReference();

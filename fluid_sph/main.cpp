@@ -1,6 +1,6 @@
 // fluid_sph: weakly compressible SPH fluid, standalone (dam break, still tank).
 //   fluid_sph CASE.toml [--out DIR] [--threads N] [--log-level info] [--end-time T] [--coupled]
-//   fluid_sph --config-reference
+//   fluid_sph --config-reference | --output-reference
 #include <omp.h>
 #include <spdlog/spdlog.h>
 
@@ -21,13 +21,15 @@ int main(int argc, char** argv) {
   std::string casePath, logLevel = "info";
   sphdem::fluid::RunOptions options;
   int threads = 0;
-  bool reference = false, coupled = false, check = false;
+  bool reference = false, outputReference = false, coupled = false, check = false;
   app.add_option("case", casePath, "Case file (TOML)");
   app.add_option("--out", options.outDir, "Run directory (overrides [output] directory)");
   app.add_option("--threads", threads, "OpenMP threads (default: all)")->check(CLI::NonNegativeNumber);
   app.add_option("--log-level", logLevel, "trace, debug, info, warn or error");
   app.add_option("--end-time", options.endTime, "Simulated end time [s] (overrides [case])");
   app.add_flag("--config-reference", reference, "Print the case-file reference and exit");
+  app.add_flag("--output-reference", outputReference,
+               "Print the reference of every output field (fluid.h5) and exit");
   app.add_flag("--coupled", coupled,
                "Run as the fluid participant of a coupled run ([coupling] names the coupler)");
   app.add_flag("--check", check,
@@ -37,6 +39,10 @@ int main(int argc, char** argv) {
   try {
     if (reference) {
       std::cout << sphdem::fluid::configReference();
+      return 0;
+    }
+    if (outputReference) {
+      std::cout << sphdem::fluid::outputReference();
       return 0;
     }
     if (casePath.empty()) throw sphdem::UserError("no case file given (fluid_sph CASE.toml)");

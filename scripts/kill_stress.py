@@ -19,6 +19,8 @@ import time
 
 import h5py
 
+import h5frames
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TIMEOUT = 2.0
 
@@ -39,7 +41,8 @@ def readable(path):
             n = 0
             for name in group:
                 obj = group[name]
-                items = obj.values() if isinstance(obj, h5py.Group) else [obj]
+                items = ([d for _, d in h5frames.datasets(obj)] if isinstance(obj, h5py.Group)
+                         else [obj])
                 for ds in items:
                     ds[()]
                 n += 1

@@ -9,6 +9,8 @@ import time
 import h5py
 import numpy as np
 
+import h5frames
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
@@ -45,15 +47,16 @@ class Frames:
 
     def frame(self, k):
         g = self.f["frames"][self.names[k]]
-        ids = g["id"][:]
+        a = h5frames.frame_arrays(g)  # the blocks (fluid, walls, structure) together
+        ids = a["id"]
         o = np.argsort(ids)
         d = {"id": ids[o], "time": float(g.attrs["time"])}
-        pos = g["position"][:]
-        vel = g["velocity"][:]
+        pos = a["position"]
+        vel = a["velocity"]
         d["x"], d["y"] = pos[o, 0], pos[o, 1]
         d["vx"], d["vy"] = vel[o, 0], vel[o, 1]
         for name in ("density", "pressure", "kind"):
-            d[name] = g[name][:][o]
+            d[name] = a[name][o]
         return d
 
     def nearest(self, t):

@@ -24,18 +24,22 @@ from matplotlib.collections import LineCollection  # noqa: E402
 import numpy as np  # noqa: E402
 from validation.targets import finish_case  # noqa: E402
 
+import h5frames  # noqa: E402
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 MODES = {0: "none", 1: "tension", 2: "shear"}
 
 
 def frames(path):
-    """[(time, ids, positions, fields)] of an HDF5 frame file, in frame order."""
+    """[(time, ids, positions, fields)] of an HDF5 frame file, in frame order (fluid.h5's
+    blocks together)."""
     out = []
     with h5py.File(path, "r") as f:
         for name in sorted(f["frames"].keys()):
             g = f["frames"][name]
-            out.append((float(g.attrs["time"]), g["id"][:], g["position"][:, :2].copy(),
-                        {k: g[k][:] for k in g.keys() if k not in ("id", "position")}))
+            a = h5frames.frame_arrays(g)
+            out.append((float(g.attrs["time"]), a["id"], a["position"][:, :2].copy(),
+                        {k: v for k, v in a.items() if k not in ("id", "position")}))
     return out
 
 

@@ -27,6 +27,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from validation.targets import finish_case  # noqa: E402
 
+import h5frames  # noqa: E402
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 REF = os.path.join(ROOT, "validation", "reference", "elastic_gate")
 T_COMPARE = 0.36  # s: the experiment's last sample (validation/reference/README.md)
@@ -43,10 +45,11 @@ def frames(path):
     with h5py.File(path, "r") as f:
         for name in sorted(f["frames"].keys()):
             g = f["frames"][name]
-            pos = g["position"][:, :2].copy()
-            ids = g["id"][:] if "id" in g else np.arange(len(pos))  # LAMMPS frames: index order
+            a = h5frames.frame_arrays(g)  # fluid.h5's blocks together
+            pos = a["position"][:, :2].copy()
+            ids = a["id"] if "id" in a else np.arange(len(pos))  # LAMMPS frames: index order
             out.append((float(g.attrs["time"]), ids, pos,
-                        {k: g[k][:] for k in g.keys() if k not in ("id", "position")}))
+                        {k: v for k, v in a.items() if k not in ("id", "position")}))
     return out
 
 

@@ -7,6 +7,7 @@ add_library(solid_dem_lib
   solver/SolverCheckpoint.cpp
   solver/StandaloneRun.cpp
   output/SolidWriter.cpp
+  output/SolidOutputSpec.cpp
   coupled/CoupledRun.cpp
   CaseCheck.cpp)
 target_link_libraries(solid_dem_lib PUBLIC sphdem_common sphdem_case_participant OpenMP::OpenMP_CXX

@@ -23,6 +23,11 @@ void declare(Schema& s, OutputSettings& o) {
   s.real("frame_interval", o.frameInterval).unit("s").positive().doc(
       "Simulated time between output frames");
   s.boolean("enabled", o.enabled).doc("Write HDF5/XDMF frames at all");
+  s.choice("compression", o.compression, {"gzip", "none"})
+      .doc("Frame datasets stored chunked with the shuffle and deflate filters (\"gzip\"), or "
+           "contiguous and uncompressed (\"none\"); h5py and ParaView read both");
+  s.integer("compression_level", o.compressionLevel).min(1).max(9).doc(
+      "Deflate level of \"gzip\": 1 fastest, 9 smallest");
 }
 
 std::string prepareRunDirectory(const OutputSettings& o, const CaseSettings& c,

@@ -19,6 +19,8 @@ struct OutputSettings {
   std::string directory;        // empty: runs/<case name>
   double frameInterval = 0.01;  // s of simulated time between frames
   bool enabled = true;
+  std::string compression = "gzip";  // "gzip" (chunked, shuffle + deflate) or "none"
+  int compressionLevel = 4;          // deflate level 1..9
 };
 
 void declare(Schema& s, CaseSettings& c);

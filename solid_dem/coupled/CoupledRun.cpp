@@ -95,6 +95,8 @@ RunSummary runCoupled(const SolidCase& c, const config::CaseFile& file,
   participantOptions.supportsWindowIterations = true;
   coupling::Participant participant(participantOptions);
   std::unique_ptr<SolidWriter> writer;
+  const output::FrameWriterOptions frameOptions{c.output.compression == "gzip",
+                                                c.output.compressionLevel};
   output::PeriodicSchedule frames(c.output.frameInterval), samples(c.output.frameInterval / 5);
   Progress progress("solid", c.caseSettings.endTime);
   RunSummary r;
@@ -165,11 +167,12 @@ RunSummary runCoupled(const SolidCase& c, const config::CaseFile& file,
       if (c.output.enabled)
         writer = std::make_unique<SolidWriter>(dir + "/solid.h5",
                                                static_cast<int>(a.getInteger("run.frames_written")),
-                                               a.getDouble("run.last_frame_time"));
+                                               a.getDouble("run.last_frame_time"), frameOptions);
       spdlog::info("solid (coupled): restarted from {} at t = {} s (step {})",
                    participant.restartPath(), solver.time(), solver.steps());
     } else if (c.output.enabled) {
-      writer = std::make_unique<SolidWriter>(dir + "/solid.h5", solver, c.caseSettings.name);
+      writer = std::make_unique<SolidWriter>(dir + "/solid.h5", solver, c.caseSettings.name,
+                                             frameOptions);
     }
     while (participant.isCouplingOngoing()) {
       if (participant.requiresReadingCheckpoint()) loadWindowStart();

@@ -5,11 +5,13 @@
 #include <sstream>
 
 #include "common/Error.hpp"
+#include "solid_dem/output/SolidOutputSpec.hpp"
 
 namespace sphdem::solid {
 
-SolidWriter::SolidWriter(const std::string& h5Path, const Solver& s, const std::string& caseName)
-    : frames_(h5Path) {
+SolidWriter::SolidWriter(const std::string& h5Path, const Solver& s, const std::string& caseName,
+                         output::FrameWriterOptions options)
+    : frames_(h5Path, solidOutputSpec(), options) {
   frames_.setMetadata("program", "solid_dem");
   frames_.setMetadata("case", caseName);
   frames_.setMetadata("particles", static_cast<double>(s.particles().size()));
@@ -21,14 +23,16 @@ SolidWriter::SolidWriter(const std::string& h5Path, const Solver& s, const std::
   frames_.setMetadata("bond_sigma_s_crit", s.bondParams().sigmaSCrit);
 }
 
-SolidWriter::SolidWriter(const std::string& h5Path, int keepFrames, double lastTime)
-    : frames_(h5Path, output::FrameWriter::Resume{keepFrames}), lastTime_(lastTime) {}
+SolidWriter::SolidWriter(const std::string& h5Path, int keepFrames, double lastTime,
+                         output::FrameWriterOptions options)
+    : frames_(h5Path, solidOutputSpec(), output::FrameWriter::Resume{keepFrames}, options),
+      lastTime_(lastTime) {}
 
-void SolidWriter::write(const Solver& s) {
+void SolidWriter::write(const Solver& s, double time) {
   const auto& p = s.particles();
   const auto& bonds = s.bonds();
   const std::size_t n = p.size(), m = bonds.size();
-  frames_.beginFrame(s.time(), s.steps());
+  frames_.beginFrame(time, s.steps());
   x_.resize(n);
   y_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -72,7 +76,7 @@ void SolidWriter::write(const Solver& s) {
   frames_.bondScalar("sigma_n", a_);
   frames_.bondScalar("sigma_s", b_);
   frames_.endFrame();
-  lastTime_ = s.time();
+  lastTime_ = time;
 }
 
 namespace {

@@ -2,11 +2,9 @@
 // Frames of the solid (common FrameWriter: HDF5 + XDMF for ParaView) and the run's
 // machine-readable result (result.json in the run directory).
 //
-// Particle fields: id, body, flags (bits: 1 clamped, 2/4 prescribed x/y velocity, 8 spin fixed), radius, velocity,
-// displacement, force (unbalanced), rotation, intact_bonds, sigma11, sigma22, sigma12 [Pa].
-// Bond fields (all bonds, broken ones too, so cracks show): state (0 intact, 1 broken), mode
-// (0 none, 1 tension, 2 shear), break_time [s] (−1 while intact), sigma_n, sigma_s [Pa]
-// (Eqs. 30–31; zero once broken).
+// What each frame holds (blocks "particles" and "bonds", every field with its unit and the codes
+// of flags, bond_state and bond_mode) is declared in SolidOutputSpec.cpp; `solid_dem
+// --output-reference` prints it.
 #include <memory>
 #include <string>
 #include <vector>
@@ -19,10 +17,15 @@ namespace sphdem::solid {
 class SolidWriter {
  public:
   /// Creates `h5Path` (and its .xmf); writes the run metadata.
-  SolidWriter(const std::string& h5Path, const Solver& solver, const std::string& caseName);
+  SolidWriter(const std::string& h5Path, const Solver& solver, const std::string& caseName,
+              output::FrameWriterOptions options = {});
   /// Restart: continues `h5Path` after its first `keepFrames` frames (the last at lastTime).
-  SolidWriter(const std::string& h5Path, int keepFrames, double lastTime);
-  void write(const Solver& solver);
+  SolidWriter(const std::string& h5Path, int keepFrames, double lastTime,
+              output::FrameWriterOptions options = {});
+  /// One frame at the solver's time, or at `time` (a coupled run: the window's start time,
+  /// which the fluid writes too).
+  void write(const Solver& solver) { write(solver, solver.time()); }
+  void write(const Solver& solver, double time);
   int frames() const { return frames_.frameCount(); }
   double lastTime() const { return lastTime_; }
 

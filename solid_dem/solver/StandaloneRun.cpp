@@ -43,7 +43,9 @@ RunSummary runStandalone(const SolidCase& c, const RunOptions& options) {
                solver.bondParams().kn, solver.bondParams().ks);
   std::unique_ptr<SolidWriter> writer;
   if (c.output.enabled)
-    writer = std::make_unique<SolidWriter>(dir + "/solid.h5", solver, c.caseSettings.name);
+    writer = std::make_unique<SolidWriter>(
+        dir + "/solid.h5", solver, c.caseSettings.name,
+        output::FrameWriterOptions{c.output.compression == "gzip", c.output.compressionLevel});
   output::PeriodicSchedule frames(c.output.frameInterval);
   Progress progress("solid", c.caseSettings.endTime);
   const auto& stop = c.solid.stop;

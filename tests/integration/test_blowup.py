@@ -8,6 +8,7 @@ import os
 import re
 import shutil
 import subprocess
+import sys
 import tempfile
 import unittest
 
@@ -15,6 +16,8 @@ import h5py
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+import h5frames  # noqa: E402
 BUILD = os.environ.get("SPHDEM_BUILD", os.path.join(ROOT, "build"))
 
 
@@ -49,7 +52,7 @@ class BlowUpTest(unittest.TestCase):
             names = sorted(f["frames"].keys())
             self.assertGreaterEqual(len(names), 1)
             for n in names:  # every frame reads back
-                for ds in f["frames"][n].values():
+                for _, ds in h5frames.datasets(f["frames"][n]):
                     ds[()]
             last = f["frames"][names[-1]]
             self.assertAlmostEqual(float(last.attrs["time"]) / float(m.group("t")), 1.0, places=5)

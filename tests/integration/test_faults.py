@@ -26,6 +26,8 @@ BUILD = os.environ.get("SPHDEM_BUILD", os.path.join(ROOT, "build"))
 CASE = os.path.join(HERE, "gate_tiny.toml")
 sys.path.insert(0, os.path.join(ROOT, "tests", "support"))
 import process_group  # noqa: E402
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+import h5frames  # noqa: E402
 
 # Deadline for these tests: a peer silent this long is dead. Heartbeats every 0.25 s.
 TIMEOUT = 2.0
@@ -94,7 +96,7 @@ def read_every_frame(test, path):
         for name in frames:
             g = f["frames"][name]
             test.assertIn("time", g.attrs, f"{path}: frame {name}")
-            for ds in g.values():
+            for _, ds in h5frames.datasets(g):  # fluid.h5: the blocks' groups too
                 data = ds[()]
                 test.assertEqual(data.shape[0], ds.shape[0])
         return len(frames)
@@ -184,10 +186,11 @@ class RestartTest(unittest.TestCase):
             for name in names:
                 ga, gb = fa["frames"][name], fb["frames"][name]
                 self.assertEqual(ga.attrs["time"], gb.attrs["time"], f"{a} {name}")
-                self.assertEqual(sorted(ga.keys()), sorted(gb.keys()), f"{a} {name}")
-                for ds in ga.keys():
+                da, db = dict(h5frames.datasets(ga)), dict(h5frames.datasets(gb))
+                self.assertEqual(sorted(da), sorted(db), f"{a} {name}")
+                for ds in da:
                     # Bitwise: the same bytes, not merely close values.
-                    self.assertEqual(ga[ds][()].tobytes(), gb[ds][()].tobytes(),
+                    self.assertEqual(da[ds][()].tobytes(), db[ds][()].tobytes(),
                                      f"{os.path.basename(a)} frame {name} dataset {ds}")
             return len(names)
 

@@ -21,13 +21,15 @@ BUILD = os.environ.get("SPHDEM_BUILD", os.path.join(ROOT, "build"))
 CASE = os.path.join(HERE, "gate_tiny.toml")
 sys.path.insert(0, os.path.join(ROOT, "tests", "support"))
 import process_group  # noqa: E402
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+import h5frames  # noqa: E402
 
 
 def final_frame(path):
     with h5py.File(path, "r") as f:
         names = sorted(f["frames"].keys())
         last = f["frames"][names[-1]]
-        return names[-1], {k: last[k][:] for k in last.keys()}
+        return names[-1], {k: d[()] for k, d in h5frames.datasets(last)}
 
 
 class ReplayTest(unittest.TestCase):

@@ -91,6 +91,11 @@ TEST(StateArchive, BadCheckpointsAreNamed) {
 }
 
 namespace {
+output::OutputSpec valueSpec() {
+  output::OutputSpec s("test", "resume.h5", "frames to resume");
+  s.particles("particles", "", "points").real("value", "1", "a value");
+  return s;
+}
 void writeFrame(output::FrameWriter& w, double t) {
   std::vector<double> x{t, 1.0}, y{0.0, t};
   w.beginFrame(t, static_cast<long long>(10 * t));
@@ -104,11 +109,11 @@ TEST(FrameWriterResume, KeepsTheFirstFramesAndContinuesTheNumbering) {
   const testutil::TempDir tmp("sphdem_checkpoint");
   const std::string path = tmp.file("resume.h5");
   {
-    output::FrameWriter w(path);
+    output::FrameWriter w(path, valueSpec());
     for (int k = 0; k < 5; ++k) writeFrame(w, k);  // frames 0..4; a checkpoint saw 3 of them
   }
   {
-    output::FrameWriter w(path, output::FrameWriter::Resume{3});
+    output::FrameWriter w(path, valueSpec(), output::FrameWriter::Resume{3});
     EXPECT_EQ(w.frameCount(), 3);
     writeFrame(w, 3.5);  // becomes frame 3; old 3 and 4 are gone
   }
@@ -123,7 +128,7 @@ TEST(FrameWriterResume, KeepsTheFirstFramesAndContinuesTheNumbering) {
   EXPECT_NE(text.str().find("<Time Value=\"2\"/>"), std::string::npos);
   EXPECT_EQ(text.str().find("/frames/000004/"), std::string::npos);
   // Asking to keep more frames than the file has is refused, naming the file.
-  EXPECT_THROW(output::FrameWriter(path, output::FrameWriter::Resume{9}), IoError);
+  EXPECT_THROW(output::FrameWriter(path, valueSpec(), output::FrameWriter::Resume{9}), IoError);
 }
 
 TEST(SeriesWriterResume, CutsTheRowsAfterTheCheckpoint) {
