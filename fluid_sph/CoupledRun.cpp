@@ -92,10 +92,13 @@ RunResult runCoupled(const std::string& path, const RunOptions& options) {
         participant.readState(state);  // into last window's arrays
         solver.setStructureParticles(state.ids, state.x, state.y, state.vx, state.vy,
                                      state.radius);
+        // Frames at the window starts nearest the frame times, at the window's time: the
+        // solid writes the same ones, so ParaView sees one set of time steps. Only a final
+        // state: an implicit window's redone iterations start from a state already written.
+        if (writer && participant.isStateFinal() &&
+            frames.dueAtWindow(participant.time(), participant.windowSize()))
+          writeFrame(*writer, solver, participant.time());
       }
-      // A state a later iteration may redo is not written (always final in an explicit scheme).
-      if (writer && participant.isStateFinal() && frames.due(solver.time()))
-        writeFrame(*writer, solver);
       if (probes.due(solver.time())) {
         maxFluct = std::max(maxFluct, solver.maxDensityFluctuation());
       }
@@ -120,7 +123,7 @@ RunResult runCoupled(const std::string& path, const RunOptions& options) {
     if (writer) writeFrame(*writer, solver);  // the last state, for inspection
     throw;
   }
-  if (writer) writeFrame(*writer, solver);
+  if (writer) writeFrame(*writer, solver, participant.time());  // the end, as the solid's
   RunResult result;
   result.runDir = dir;
   result.steps = solver.stepCount();

@@ -16,6 +16,19 @@ class PeriodicSchedule {
     next_ = std::floor(t / interval_ + 0.005) + 1.0;
     return true;
   }
+  /// Coupled runs: frames fall only on coupling-window boundaries t_n, the times both sides
+  /// reach exactly (each labels its frame with the participant's window time). Call at each
+  /// window start t_n with the window length w: true once when a multiple of the interval lies
+  /// in [t_n - w/2, t_n + w/2), i.e. the boundary nearest to it (ties go to the later one) is
+  /// t_n. The end of the run, t_N, is the boundary of the multiples in [t_N - w/2, ...): those
+  /// are the final frame's, which the loop writes after the last window.
+  bool dueAtWindow(double windowStart, double window) {
+    const double upTo = windowStart + 0.5 * window;
+    if (!(next_ * interval_ < upTo)) return false;
+    next_ = std::ceil(upTo / interval_);
+    if (next_ * interval_ < upTo) next_ += 1.0;  // rounding in the division
+    return true;
+  }
   double interval() const { return interval_; }
   /// The schedule's position (the index of the next due multiple), for checkpoints.
   double next() const { return next_; }

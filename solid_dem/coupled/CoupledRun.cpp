@@ -176,11 +176,15 @@ RunSummary runCoupled(const SolidCase& c, const config::CaseFile& file,
     }
     while (participant.isCouplingOngoing()) {
       if (participant.requiresReadingCheckpoint()) loadWindowStart();
-      // A state a later iteration may redo is not written (always final in an explicit scheme).
-      if (writer && participant.isStateFinal() && frames.due(solver.time())) writer->write(solver);
       if (participant.isCheckpointDue()) saveCheckpoint();
       if (participant.requiresWritingCheckpoint()) saveWindowStart();
       if (participant.isWindowStart()) {
+        // Frames at the window starts nearest the frame times, at the window's time: the
+        // fluid writes the same ones, so ParaView sees one set of time steps. Only a final
+        // state: an implicit window's redone iterations start from a state already written.
+        if (writer && participant.isStateFinal() &&
+            frames.dueAtWindow(participant.time(), participant.windowSize()))
+          writer->write(solver, participant.time());
         // 1. The interface particles at t_n (the set changes when bonds break).
         solver.interfaceParticles(view);
         state.ids = view.ids;
@@ -221,7 +225,7 @@ RunSummary runCoupled(const SolidCase& c, const config::CaseFile& file,
     if (writer) writer->write(solver);  // the last state, for inspection
     throw;
   }
-  if (writer && writer->lastTime() != solver.time()) writer->write(solver);
+  if (writer && writer->lastTime() != participant.time()) writer->write(solver, participant.time());
   r.unbalancedRatio = solver.unbalancedForceRatio();
   r.wallSeconds = progress.elapsed();
   writeResultJson(dir + "/result.json", solver, r);

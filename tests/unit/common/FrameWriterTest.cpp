@@ -12,6 +12,7 @@
 #include "common/Error.hpp"
 #include "common/output/FrameWriter.hpp"
 #include "common/output/OutputSpec.hpp"
+#include "common/output/Schedule.hpp"
 #include "tests/support/TempDir.hpp"
 
 using namespace sphdem::output;
@@ -252,4 +253,22 @@ TEST(OutputSpec, TheReferenceListsEveryDatasetWithUnitAndCodes) {
       << md;
   EXPECT_NE(md.find("#### Block `bonds`: line cells over block `particles`"), std::string::npos);
   EXPECT_NE(blockSpec().markdown().find("`/frames/NNNNNN/walls/*`"), std::string::npos);
+}
+
+TEST(PeriodicSchedule, CoupledFramesFallOnTheNearestWindowStart) {
+  // Window 3 ms, frames every 5 ms: boundaries 0, 3, 6, 9, 12, 15 ms; 5 ms is nearest 6, 10
+  // nearest 9, 15 is 15 itself.
+  PeriodicSchedule s(0.005);
+  std::vector<int> due;
+  for (int n = 0; n <= 5; ++n)
+    if (s.dueAtWindow(0.003 * n, 0.003)) due.push_back(n);
+  EXPECT_EQ(due, (std::vector<int>{0, 2, 3, 5}));
+  // The elastic gate's: window 40 us, frames every 5 ms: every 125th window start, none twice,
+  // and the multiple at the end time (0.4 s = window 10000) is left to the final frame.
+  PeriodicSchedule g(0.005);
+  std::vector<int> windows;
+  for (int n = 0; n < 10000; ++n)
+    if (g.dueAtWindow(n * 4.0e-5, 4.0e-5)) windows.push_back(n);
+  ASSERT_EQ(windows.size(), 80u);
+  for (std::size_t k = 0; k < windows.size(); ++k) EXPECT_EQ(windows[k], 125 * static_cast<int>(k));
 }
