@@ -39,3 +39,12 @@ add_test(NAME integration.command_lines
 set_tests_properties(integration.command_lines PROPERTIES
   ENVIRONMENT "SPHDEM_BUILD=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1"
   TIMEOUT 300 LABELS integration)
+
+# Output files: XDMF cells, blocks and units; the output reference covers every dataset; data
+# written once; compression; the same frame times on both sides of a coupled run.
+add_test(NAME integration.output_files
+         COMMAND /usr/bin/python3 -m unittest -v test_output_files
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(integration.output_files PROPERTIES
+  ENVIRONMENT "SPHDEM_BUILD=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1"
+  TIMEOUT 300 LABELS integration)
