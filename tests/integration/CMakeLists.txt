@@ -48,3 +48,14 @@ add_test(NAME integration.output_files
 set_tests_properties(integration.output_files PROPERTIES
   ENVIRONMENT "SPHDEM_BUILD=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1"
   TIMEOUT 300 LABELS integration)
+
+# ParaView itself (pvbatch, under xvfb-run without a display) opens a coupled run and
+# scripts/render.py renders it. Skipped, saying so, where ParaView is not installed
+# (scripts/install_deps.sh --with-paraview).
+add_test(NAME integration.paraview
+         COMMAND /usr/bin/python3 -m unittest -v test_paraview
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(integration.paraview PROPERTIES
+  ENVIRONMENT "SPHDEM_BUILD=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1"
+  SKIP_REGULAR_EXPRESSION "SKIPPED: ParaView is not installed|SKIPPED: no display"
+  TIMEOUT 400 LABELS integration)
