@@ -120,7 +120,13 @@ std::string exact(double v) {
 FrameWriter::FrameWriter(std::string h5Path, OutputSpec spec, FrameWriterOptions options)
     : spec_(std::move(spec)), options_(options), h5Path_(std::move(h5Path)) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported by our exceptions
-  file_ = H5Fcreate(h5Path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  // Each chunked dataset gets a B-tree node of 2k entries for its chunk index; at the default
+  // k = 32 that is ~2.6 KiB, more than a solid's small per-frame datasets compress by (the
+  // gate's solid.h5 grew from 8.1 to 8.4 MB with gzip). Our datasets have a few chunks each.
+  hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
+  H5Pset_istore_k(fcpl, 2);
+  file_ = H5Fcreate(h5Path_.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT);
+  H5Pclose(fcpl);
   if (file_ < 0)
     throw IoError(h5Path_ + ": cannot create the output file (does the directory exist and is "
                   "it writable?)");
