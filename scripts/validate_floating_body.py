@@ -71,6 +71,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+import h5frames  # noqa: E402
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CAPSIZE_DEG = 45.0  # |heel| past this: the block has gone over (a 2:1 block lies flat at 90)
 QUIET_V = 0.01  # m/s: internal rms speed below which the block counts as quiet (the release
@@ -96,8 +98,13 @@ def read_frames(path, fields, label):
             try:
                 g = f["frames"][name]
                 rec = {"time": float(g.attrs["time"])}
+                blocks = h5frames.blocks(g)  # fluid.h5: fluid/, walls/, structure/
                 for k in fields:
-                    if k in g:
+                    if blocks:  # the blocks joined in declared order, as h5frames does
+                        parts = [g[b][k][()] for b in blocks if k in g[b]]
+                        if parts:
+                            rec[k] = np.concatenate(parts)
+                    elif k in g:
                         rec[k] = g[k][()]
                 out.append(rec)
             except (OSError, KeyError, ValueError) as e:
