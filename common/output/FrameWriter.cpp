@@ -55,7 +55,7 @@ std::pair<std::uint64_t, std::uint64_t> hash128(const void* data, std::size_t by
     h2 = mix(h2 + w + 0x632BE59BD9B4E019ull);
   }
   std::uint64_t tail = 0;
-  std::memcpy(&tail, p + k, bytes - k);
+  if (bytes > k) std::memcpy(&tail, p + k, bytes - k);  // an empty span's data() may be null
   h1 = mix(h1 ^ mix(tail));
   h2 = mix(h2 + tail);
   return {h1, h2};
