@@ -2,6 +2,8 @@
 
 #include <hdf5.h>
 
+#include <stdexcept>
+
 #include "common/Error.hpp"
 
 namespace sphdem::output {
@@ -148,6 +150,25 @@ void SeriesWriter::setAttribute(const std::string& name, const std::string& valu
   H5Tset_size(type, value.size() + 1);
   hid_t space = H5Screate(H5S_SCALAR);
   hid_t a = H5Acreate2(group_, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a, type, value.c_str());
+  H5Aclose(a);
+  H5Sclose(space);
+  H5Tclose(type);
+  H5Fflush(file_, H5F_SCOPE_GLOBAL);
+}
+
+void SeriesWriter::setColumnAttribute(const std::string& column, const std::string& name,
+                                      const std::string& value) {
+  std::size_t c = 0;
+  while (c < columns_.size() && columns_[c] != column) ++c;
+  if (c == columns_.size())
+    throw std::logic_error("SeriesWriter::setColumnAttribute: no column " + column);
+  const hid_t ds = datasets_[c];
+  if (H5Aexists(ds, name.c_str()) > 0) H5Adelete(ds, name.c_str());
+  hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, value.size() + 1);
+  hid_t space = H5Screate(H5S_SCALAR);
+  hid_t a = H5Acreate2(ds, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
   H5Awrite(a, type, value.c_str());
   H5Aclose(a);
   H5Sclose(space);

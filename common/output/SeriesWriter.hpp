@@ -31,6 +31,9 @@ class SeriesWriter {
   void flush();
   void setAttribute(const std::string& name, double value);
   void setAttribute(const std::string& name, const std::string& value);
+  /// A text attribute on one column's dataset (e.g. "units", "description").
+  void setColumnAttribute(const std::string& column, const std::string& name,
+                          const std::string& value);
   /// Writes a whole 1-D dataset of doubles (or int64) under `path` (e.g. "/messages/w000001/x").
   void writeArray(const std::string& path, const std::vector<double>& values);
   void writeArray(const std::string& path, const std::vector<long long>& values);
