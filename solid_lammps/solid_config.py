@@ -107,7 +107,7 @@ def solid_schema() -> Schema:
 def load(case: dict, path: str) -> dict:
     """Parsed and checked [case], [output], [solid]; raises ConfigError naming file and key."""
     for name in case:
-        if name not in ("case", "coupling", "fluid", "solid", "output"):
+        if name not in ("case", "coupling", "fluid", "solid", "output", "gauges"):
             raise ConfigError(f"{path}: unknown top-level section [{name}]")
     if "solid" not in case:
         raise ConfigError(f"{path}: missing section [solid] (run with --config-reference)")

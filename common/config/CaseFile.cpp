@@ -15,7 +15,8 @@
 namespace sphdem::config {
 
 const std::vector<std::string>& CaseFile::sections() {
-  static const std::vector<std::string> names{"case", "coupling", "fluid", "solid", "output"};
+  static const std::vector<std::string> names{"case", "coupling", "fluid", "solid", "output",
+                                               "gauges"};
   return names;
 }
 
@@ -73,7 +74,7 @@ void CaseFile::load(const std::string& text) {
       auto guess = closestMatch(key, names);
       throw ConfigError(path_ + ": unknown top-level section [" + key + "]." +
                         (guess ? " Did you mean [" + *guess + "]?" : "") +
-                        " Valid sections: [case], [coupling], [fluid], [solid], [output].");
+                        " Valid sections: [case], [coupling], [fluid], [solid], [output], [gauges].");
     }
     if (!node.is_table())
       throw ConfigError(path_ + ": '" + key + "' must be a section ([" + key + "]), not a value");

@@ -1,7 +1,7 @@
 #pragma once
 // One case file (TOML) holding every process's sections: [case] [coupling] [fluid] [solid]
-// [output]. Each program parses only the sections it owns, through their Schemas; a top-level
-// name outside that set is an error.
+// [output] [gauges]. Each program parses only the sections it owns, through their Schemas; a
+// top-level name outside that set is an error.
 #include <string>
 #include <vector>
 

@@ -20,7 +20,7 @@ _FNV_OFFSET = 0xCBF29CE484222325
 _FNV_PRIME = 0x100000001B3
 _MASK = 0xFFFFFFFFFFFFFFFF
 
-SECTIONS = ("case", "coupling", "fluid", "solid", "output")
+SECTIONS = ("case", "coupling", "fluid", "solid", "output", "gauges")
 
 
 def hash_text(data: bytes | str) -> str:
