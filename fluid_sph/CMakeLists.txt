@@ -11,7 +11,8 @@ add_library(fluid_sph_lib
   FluidRun.cpp
   FluidOutput.cpp
   CoupledRun.cpp
-  CaseCheck.cpp)
+  CaseCheck.cpp
+  Gauges.cpp)
 target_include_directories(fluid_sph_lib PUBLIC ${PROJECT_SOURCE_DIR})
 # The neighbour loops vectorise only if sqrt need not set errno and a computed-then-selected
 # value may be evaluated speculatively; neither changes a result bit. -ffp-contract=off: no

@@ -39,7 +39,9 @@ RunResult runCoupled(const std::string& path, const RunOptions& options) {
   participantOptions.supportsWindowIterations = true;
   coupling::Participant participant(participantOptions);
   std::unique_ptr<output::FrameWriter> writer;
-  output::PeriodicSchedule frames(os.frameInterval), probes(fp.probeInterval);
+  std::unique_ptr<GaugeWriter> gauges;
+  output::PeriodicSchedule frames(os.frameInterval), probes(fp.probeInterval),
+      gaugeTimes(fc.gauges.interval);
   Progress progress("fluid", cs.endTime);
   double maxFluct = 0;
   coupling::InterfaceState state;
@@ -52,6 +54,9 @@ RunResult runCoupled(const std::string& path, const RunOptions& options) {
     a.put("run.probes_next", probes.next());
     a.put("run.frames_written", static_cast<long long>(writer ? writer->frameCount() : 0));
     a.put("run.max_density_fluctuation", maxFluct);
+    a.put("run.gauges_next", gaugeTimes.next());
+    a.put("run.gauge_rows", static_cast<long long>(gauges ? gauges->rows() : 0));
+    if (gauges) gauges->flush();
     a.write(participant.checkpointPath());
     participant.checkpointWritten();
   };
@@ -78,10 +83,15 @@ RunResult runCoupled(const std::string& path, const RunOptions& options) {
       probes.resumeAt(a.getDouble("run.probes_next"));
       maxFluct = a.getDouble("run.max_density_fluctuation");
       writer = resumeFrameWriter(dir, fc, static_cast<int>(a.getInteger("run.frames_written")));
+      if (a.has("run.gauges_next")) gaugeTimes.resumeAt(a.getDouble("run.gauges_next"));
+      if (fc.gauges.any() && a.has("run.gauge_rows"))
+        gauges = std::make_unique<GaugeWriter>(
+            dir, fc.gauges, true, static_cast<std::size_t>(a.getInteger("run.gauge_rows")));
       spdlog::info("fluid (coupled): restarted from {} at t = {} s (step {})",
                    participant.restartPath(), solver.time(), solver.stepCount());
     } else {
       writer = openFrameWriter(dir, fc, solver);
+      if (fc.gauges.any()) gauges = std::make_unique<GaugeWriter>(dir, fc.gauges, true);
     }
     while (participant.isCouplingOngoing()) {
       if (participant.isCheckpointDue()) saveCheckpoint();
@@ -114,6 +124,12 @@ RunResult runCoupled(const std::string& path, const RunOptions& options) {
         forces.reactionX = reaction[0];
         forces.reactionY = reaction[1];
         participant.writeForces(forces);
+        // Gauges at the first window end at or after each multiple of their interval: the
+        // force is this window's, as sent; probes and levels the state at the window's end.
+        if (gauges && gaugeTimes.due(participant.time())) {
+          const GaugeWriter::Structure s{state.x, state.y, forces.fx, forces.fy};
+          gauges->sample(solver, participant.time(), &s);
+        }
       }
       progress.update(solver.time(), solver.stepCount());
     }
@@ -121,6 +137,7 @@ RunResult runCoupled(const std::string& path, const RunOptions& options) {
   } catch (const std::exception& e) {
     participant.reportError(e.what());
     if (writer) writeFrame(*writer, solver);  // the last state, for inspection
+    if (gauges) gauges->flush();
     throw;
   }
   if (writer) writeFrame(*writer, solver, participant.time());  // the end, as the solid's

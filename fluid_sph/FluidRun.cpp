@@ -38,11 +38,15 @@ std::string configReference() {
   config::OutputSettings o;
   FluidParams f;
   config::Schema sc("Case: name, duration, gravity"), so("Output frames"),
-      sf("Weakly compressible SPH fluid (fluid_sph)");
+      sf("Weakly compressible SPH fluid (fluid_sph)"),
+      sg("Gauges: time series of pressure, water level and structure force (gauges.h5, *.csv)");
+  GaugeParams g;
   declare(sc, c);
   declare(so, o);
   declare(sf, f);
-  return sc.markdown("case") + "\n" + so.markdown("output") + "\n" + sf.markdown("fluid");
+  declare(sg, g);
+  return sc.markdown("case") + "\n" + so.markdown("output") + "\n" + sf.markdown("fluid") +
+         "\n" + sg.markdown("gauges");
 }
 
 std::unique_ptr<output::FrameWriter> openFrameWriter(const std::string& dir, const FluidCase& c,
@@ -70,15 +74,18 @@ std::unique_ptr<output::FrameWriter> resumeFrameWriter(const std::string& dir, c
 }
 
 FluidCase loadFluidCase(const std::string& path) {
-  FluidCase c{config::CaseFile(path), {}, {}, {}};
-  config::Schema sc, so, sf;
+  FluidCase c{config::CaseFile(path), {}, {}, {}, {}};
+  config::Schema sc, so, sf, sg;
   declare(sc, c.caseSettings);
   declare(so, c.output);
   declare(sf, c.fluid);
+  declare(sg, c.gauges);
   c.file.parse("case", sc);
   c.file.parse("output", so, false);
   c.file.parse("fluid", sf);
+  c.file.parse("gauges", sg, false);
   validate(c.fluid, path);
+  validate(c.gauges, path);
   return c;
 }
 
@@ -107,7 +114,15 @@ RunResult runCase(const std::string& path, const RunOptions& options) {
                solver.geometry().gatesRemoved);
 
   auto writer = openFrameWriter(dir, fc, solver);
-  output::PeriodicSchedule frames(os.frameInterval), probes(fp.probeInterval);
+  output::PeriodicSchedule frames(os.frameInterval), probes(fp.probeInterval),
+      gaugeTimes(fc.gauges.interval);
+  std::unique_ptr<GaugeWriter> gauges;
+  if (fc.gauges.any()) {
+    if (!fc.gauges.force.empty())
+      spdlog::warn("[[gauges.force]] is sampled in coupled runs only (a standalone fluid has "
+                   "no structure); left out of {}/gauges.h5", dir);
+    gauges = std::make_unique<GaugeWriter>(dir, fc.gauges, false);
+  }
   Progress progress("fluid_sph " + cs.name, cs.endTime);
   std::vector<double> probeT, probeFront, probeFluct, probeSpeed;
   double maxFluct = 0, dtMin = 1e300, dtMax = 0;
@@ -125,6 +140,7 @@ RunResult runCase(const std::string& path, const RunOptions& options) {
       probeFluct.push_back(fluct);
       probeSpeed.push_back(solver.maxSpeed());
     }
+    if (gauges && gaugeTimes.due(solver.time())) gauges->sample(solver, solver.time());
   };
   observe();
   const auto loopStart = std::chrono::steady_clock::now();
@@ -141,6 +157,7 @@ RunResult runCase(const std::string& path, const RunOptions& options) {
       checkFluidHealth(solver);
     } catch (const NumericalError&) {
       if (writer) writeFrame(*writer, solver);  // the blown-up state, for inspection
+      if (gauges) gauges->flush();
       throw;
     }
     observe();

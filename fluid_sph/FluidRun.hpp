@@ -11,6 +11,7 @@
 #include "common/config/Schema.hpp"
 #include "fluid_sph/FluidOutput.hpp"
 #include "fluid_sph/FluidParams.hpp"
+#include "fluid_sph/Gauges.hpp"
 
 namespace sphdem::fluid {
 
@@ -35,9 +36,10 @@ struct FluidCase {
   config::CaseSettings caseSettings;
   config::OutputSettings output;
   FluidParams fluid;
+  GaugeParams gauges;  // [gauges], optional
 };
 
-/// Reads [case], [output] and [fluid] of the case file at `path` and validates them. Throws
+/// Reads [case], [output], [fluid] and [gauges] of the case file at `path` and validates them. Throws
 /// ConfigError.
 FluidCase loadFluidCase(const std::string& path);
 
