@@ -2,7 +2,7 @@ add_executable(test_fluid KernelTest.cpp EosTest.cpp PairForceTest.cpp ConfigTes
                           CheckpointTest.cpp ResortTest.cpp NeighbourListTest.cpp StepPathTest.cpp
                           ThreadCountTest.cpp PortableBuildTest.cpp ViscosityMorrisTest.cpp
                           XsphTest.cpp AntiClumpTest.cpp ShepardDensityTest.cpp
-                          BoundaryPressureTest.cpp WindowRedoTest.cpp)
+                          BoundaryPressureTest.cpp WindowRedoTest.cpp GaugesTest.cpp)
 target_link_libraries(test_fluid PRIVATE fluid_sph_lib GTest::gtest_main)
 if(SPHDEM_FLUID_CLONES)  # NeighbourListTest: the AVX2 list test is compiled in
   target_compile_definitions(test_fluid PRIVATE SPHDEM_FLUID_CLONES)

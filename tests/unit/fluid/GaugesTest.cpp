@@ -1,0 +1,171 @@
+// Gauges (fluid_sph/Gauges.hpp): the [gauges] keys and their error messages; the pressure probe
+// on a hydrostatic column; the water level of a still tank; force and moment by hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/Error.hpp"
+#include "common/config/CaseFile.hpp"
+#include "fluid_sph/Gauges.hpp"
+#include "fluid_sph/KernelRegistry.hpp"
+#include "fluid_sph/ParticleSet.hpp"
+
+using namespace sphdem;
+using namespace sphdem::fluid;
+
+namespace {
+
+GaugeParams parse(const std::string& toml) {
+  GaugeParams g;
+  config::Schema s;
+  declare(s, g);
+  config::CaseFile::fromString(toml, "tank.toml").parse("gauges", s, false);
+  validate(g, "tank.toml");
+  return g;
+}
+
+std::string errorOf(const std::string& toml) {
+  try {
+    parse(toml);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+void expectHas(const std::string& message, std::initializer_list<const char*> parts) {
+  for (const char* part : parts) EXPECT_NE(message.find(part), std::string::npos) << message;
+}
+
+constexpr double kDp = 0.01, kRho0 = 1000.0, kG = 9.81, kH = 0.3, kW = 0.2;
+
+// A still tank's water as set up by Geometry: a Δp lattice, first row Δp/2 inside the block
+// [0, W] × [0, H], hydrostatic pressure p_j = ρ0 g (H − y_j), m_j = ρ0 Δp², ρ_j = ρ0; and two
+// wall layers under it (left out by the gauges, given a pressure that would spoil them).
+ParticleSet stillTank() {
+  ParticleSet ps;
+  std::int64_t id = 0;
+  for (int j = 0; j < static_cast<int>(std::lround(kH / kDp)); ++j)
+    for (int i = 0; i < static_cast<int>(std::lround(kW / kDp)); ++i) {
+      const double x = (i + 0.5) * kDp, y = (j + 0.5) * kDp;
+      ps.add(Kind::Fluid, x, y, kRho0, kRho0 * kG * (kH - y), kRho0 * kDp * kDp, id++);
+    }
+  for (int layer = 0; layer < 2; ++layer)
+    for (int i = -4; i < 2 * static_cast<int>(std::lround(kW / kDp)) + 4; ++i)
+      ps.add(Kind::Boundary, (i + 0.5) * 0.5 * kDp, -0.25 * kDp - layer * 0.5 * kDp, kRho0,
+             1e6, 0.28 * kRho0 * kDp * kDp, id++);
+  return ps;
+}
+
+}  // namespace
+
+TEST(GaugeConfig, KeysParse) {
+  const GaugeParams g = parse(
+      "[gauges]\ninterval = 0.002\n"
+      "[[gauges.pressure]]\nname = \"P1\"\npoint = [0.5, 0.1]\n"
+      "[[gauges.water_level]]\nname = \"behind\"\nx = 0.05\n"
+      "[[gauges.force]]\nname = \"gate\"\nmoment_point = [0.1, 0.079]\n");
+  EXPECT_DOUBLE_EQ(g.interval, 0.002);
+  ASSERT_EQ(g.pressure.size(), 1u);
+  EXPECT_EQ(g.pressure[0].name, "P1");
+  EXPECT_DOUBLE_EQ(g.pressure[0].point[1], 0.1);
+  ASSERT_EQ(g.waterLevel.size(), 1u);
+  EXPECT_DOUBLE_EQ(g.waterLevel[0].x, 0.05);
+  ASSERT_EQ(g.force.size(), 1u);
+  EXPECT_DOUBLE_EQ(g.force[0].momentPoint[0], 0.1);
+  EXPECT_TRUE(g.any());
+}
+
+TEST(GaugeConfig, AbsentSectionMeansNoGauges) {
+  EXPECT_FALSE(parse("[case]\nname = \"x\"\n").any());
+}
+
+TEST(GaugeConfig, NonPositiveIntervalIsRefused) {
+  expectHas(errorOf("[gauges]\ninterval = 0.0\n"), {"tank.toml", "interval", "0", "> 0"});
+}
+
+TEST(GaugeConfig, MisspeltKeySuggests) {
+  expectHas(errorOf("[gauges]\nintervall = 0.01\n"), {"tank.toml", "intervall", "interval"});
+}
+
+TEST(GaugeConfig, PointMustBeTwoNumbers) {
+  expectHas(errorOf("[[gauges.pressure]]\nname = \"P1\"\npoint = [0.5]\n"),
+            {"tank.toml", "gauges.pressure", "point"});
+}
+
+TEST(GaugeConfig, MissingNameIsReported) {
+  expectHas(errorOf("[[gauges.water_level]]\nx = 0.05\n"),
+            {"tank.toml", "gauges.water_level", "name"});
+}
+
+TEST(GaugeConfig, DuplicateAndBadNamesAreRefused) {
+  expectHas(errorOf("[[gauges.pressure]]\nname = \"P1\"\npoint = [0.5, 0.1]\n"
+                    "[[gauges.pressure]]\nname = \"P1\"\npoint = [0.5, 0.2]\n"),
+            {"tank.toml", "[gauges.pressure #2]", "'name'", "P1", "unique"});
+  expectHas(errorOf("[[gauges.water_level]]\nname = \"a b\"\nx = 0.05\n"),
+            {"tank.toml", "[gauges.water_level #1]", "'name'", "letters, digits"});
+}
+
+TEST(GaugeConfig, ForceNeedsItsMomentPoint) {
+  expectHas(errorOf("[[gauges.force]]\nname = \"gate\"\n"),
+            {"tank.toml", "gauges.force", "moment_point"});
+}
+
+// Shepard's quotient is a convex combination of the p_j within 2h, so it reproduces a linear
+// field exactly where the weights' first moment Σ W_ij V_j (y_j − y) vanishes: at a point of
+// full support whose neighbourhood is symmetric. Off the lattice's symmetry points the moment is
+// a few 1e-3 h for these kernels on a Δp lattice, so |p − ρ0 g (H − y)| ≤ ρ0 g · 0.02 Δp is the
+// bound asserted in the interior (measured: < 1e-3 Δp). Within 2h of the free surface the support
+// is cut off above, the centroid lies below the point and the probe reads high, by at most
+// ρ0 g · 2h (its support's extent); on the bed the walls are left out, so it reads low, by less
+// than ρ0 g · 2h.
+TEST(GaugePressure, HydrostaticColumnGivesRhoGDepth) {
+  const ParticleSet ps = stillTank();
+  for (const std::string& name : kernelNames()) {
+    SCOPED_TRACE(name);
+    const AnyKernel any = makeKernel(name, 1.25 * kDp);
+    const Kernel& k = asKernel(any);
+    const double h2 = k.support();
+    for (double x : {0.1, 0.1037, 0.0712})
+      for (double y = h2 + 0.003; y < kH - h2; y += 0.0173) {
+        const double p = probePressure(ps, k, x, y), exact = kRho0 * kG * (kH - y);
+        EXPECT_NEAR(p, exact, 0.02 * kRho0 * kG * kDp) << "at (" << x << ", " << y << ")";
+      }
+    const double top = kH - 0.5 * kDp, pTop = probePressure(ps, k, 0.1, top);
+    EXPECT_GE(pTop, kRho0 * kG * (kH - top));
+    EXPECT_LE(pTop, kRho0 * kG * (kH - top + h2));
+    const double pBed = probePressure(ps, k, 0.1, 0.0);
+    EXPECT_LT(pBed, kRho0 * kG * kH);
+    EXPECT_GT(pBed, kRho0 * kG * (kH - h2));
+    // Dry: above the water by more than the support, and outside the tank.
+    EXPECT_TRUE(std::isnan(probePressure(ps, k, 0.1, kH + h2)));
+    EXPECT_TRUE(std::isnan(probePressure(ps, k, kW + 0.5, 0.1)));
+  }
+}
+
+TEST(GaugeWaterLevel, StillTankGivesItsDepth) {
+  const ParticleSet ps = stillTank();
+  // The top row at H − Δp/2, plus Δp/2: H to round-off, wherever x falls in the column.
+  for (double x : {0.005, 0.1, 0.1049, 0.15, 0.1951})
+    EXPECT_NEAR(waterLevel(ps, kDp, x), kH, 1e-12) << "x = " << x;
+  EXPECT_TRUE(std::isnan(waterLevel(ps, kDp, kW + 0.02)));
+  // One particle lifted Δp/4 above its column: the level follows it (within Δp/2 of H).
+  ParticleSet q = ps;
+  for (std::size_t j = 0; j < q.size(); ++j)
+    if (q.kind[j] == 0 && std::abs(q.x[j] - 0.105) < 1e-9 && std::abs(q.y[j] - 0.295) < 1e-9)
+      q.y[j] += 0.25 * kDp;
+  EXPECT_NEAR(waterLevel(q, kDp, 0.105), kH + 0.25 * kDp, 1e-12);
+  EXPECT_NEAR(waterLevel(q, kDp, 0.115), kH, 1e-12);
+}
+
+TEST(GaugeForce, SumAndMomentByHand) {
+  // Two particles: (1, 0) with f = (0, 2) and (0, 1) with f = (3, 0), about c = (0, 0):
+  // F = (3, 2); M = 1·2 − 1·3 = −1. About c = (1, 1): M = 0·2 − (−1)·0 + (−1)·0 − 0·3 = 0.
+  const std::vector<double> x{1, 0}, y{0, 1}, fx{0, 3}, fy{2, 0};
+  auto a = forceAndMoment(x, y, fx, fy, {0, 0});
+  EXPECT_DOUBLE_EQ(a[0], 3);
+  EXPECT_DOUBLE_EQ(a[1], 2);
+  EXPECT_DOUBLE_EQ(a[2], -1);
+  auto b = forceAndMoment(x, y, fx, fy, {1, 1});
+  EXPECT_DOUBLE_EQ(b[2], 0);
+}
