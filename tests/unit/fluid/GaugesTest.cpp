@@ -2,7 +2,9 @@
 // on a hydrostatic column; the water level of a still tank; force and moment by hand.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
 
 #include "common/Error.hpp"
 #include "common/config/CaseFile.hpp"
@@ -126,11 +128,15 @@ TEST(GaugePressure, HydrostaticColumnGivesRhoGDepth) {
     const AnyKernel any = makeKernel(name, 1.25 * kDp);
     const Kernel& k = asKernel(any);
     const double h2 = k.support();
+    double worst = 0;
     for (double x : {0.1, 0.1037, 0.0712})
       for (double y = h2 + 0.003; y < kH - h2; y += 0.0173) {
         const double p = probePressure(ps, k, x, y), exact = kRho0 * kG * (kH - y);
         EXPECT_NEAR(p, exact, 0.02 * kRho0 * kG * kDp) << "at (" << x << ", " << y << ")";
+        worst = std::max(worst, std::abs(p - exact));
       }
+    std::cout << name << ": largest interior probe error " << worst / (kRho0 * kG * kDp)
+              << " rho0 g dp\n";
     const double top = kH - 0.5 * kDp, pTop = probePressure(ps, k, 0.1, top);
     EXPECT_GE(pTop, kRho0 * kG * (kH - top));
     EXPECT_LE(pTop, kRho0 * kG * (kH - top + h2));
