@@ -59,3 +59,12 @@ set_tests_properties(integration.paraview PROPERTIES
   ENVIRONMENT "SPHDEM_BUILD=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1"
   SKIP_REGULAR_EXPRESSION "SKIPPED: ParaView is not installed|SKIPPED: no display"
   TIMEOUT 400 LABELS integration)
+
+# Gauges of a standalone run (a still tank): gauges.h5 and CSV with units, the probe against
+# rho g (H - y), the level against H, the plot command. (Coupled: integration.coupled_stack.)
+add_test(NAME integration.gauges
+         COMMAND /usr/bin/python3 -m unittest -v test_gauges
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(integration.gauges PROPERTIES
+  ENVIRONMENT "SPHDEM_BUILD=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1"
+  TIMEOUT 120 LABELS integration)

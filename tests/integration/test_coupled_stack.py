@@ -66,6 +66,31 @@ class CoupledStackTest(unittest.TestCase):
             self.assertGreater(float(np.mean(last["displacement"][:, 0])), 0.0)
         with h5py.File(os.path.join(out, "fluid.h5"), "r") as f:
             self.assertGreaterEqual(len(f["frames"].keys()), 4)
+        # Gauges (gate_tiny samples them at every window end): the force on the gate is the
+        # sum of the forces the fluid sent, coupling.h5's force_x/force_y, to round-off (the
+        # same doubles summed in the same order: equal, or within 1e-12 relative).
+        with h5py.File(os.path.join(out, "gauges.h5"), "r") as f, \
+                h5py.File(os.path.join(out, "coupling.h5"), "r") as c:
+            g, w = f["gauges"], c["windows"]
+            for name in g:
+                self.assertIn("units", g[name].attrs, name)
+                self.assertIn("description", g[name].attrs, name)
+            self.assertEqual(len(g["time"]), len(w["force_x"]))
+            np.testing.assert_allclose(g["time"][:], w["time"][:] + 4.0e-5, rtol=0, atol=1e-12)
+            scale = np.abs(w["force_x"][:]).max()
+            np.testing.assert_allclose(g["force_x_gate"][:], w["force_x"][:], rtol=0,
+                                       atol=1e-12 * scale)
+            np.testing.assert_allclose(g["force_y_gate"][:], w["force_y"][:], rtol=0,
+                                       atol=1e-12 * scale)
+            # The water pushes the gate downstream (+x) below the clamp (y < c_y):
+            # M_z = -(y - c_y) f_x > 0, counter-clockwise.
+            self.assertGreater(float(np.mean(g["moment_z_gate"][:])), 0.0)
+            level = g["water_level_behind_gate"][:]
+            self.assertTrue(np.all(np.abs(level - 0.14) < 0.002), level)
+            self.assertTrue(np.all(np.isfinite(g["pressure_bed"][:])))
+        for csv in ("force.csv", "water_level.csv", "pressure.csv"):
+            with open(os.path.join(out, csv)) as f:
+                self.assertIn("[s]", f.readline(), csv)
         for log in ("coupler.out", "fluid.out", "solid.out"):
             self.assertTrue(os.path.exists(os.path.join(out, log)), log)
 
