@@ -10,7 +10,7 @@ Dimensionless as the reference file is: T = t sqrt(g/H), P = p / (rho0 g H), H =
 rho0 = 1000. Reference: validation/reference/dam_break/trixi_buchner_2002_pressure_P1.csv (see
 validation/reference/README.md). Two peaks are reported: the first impact (T < 4.5) and the
 second, when the wave that ran up the wall falls back (4.5 <= T <= 6.5); each as max P and the T
-at which it falls. A comparison, not a validation target: it exits 0 whatever the numbers.
+at which it falls, of the raw probe and of its 5 ms running mean. A comparison, not a validation target: it exits 0 whatever the numbers.
 Exit codes: 0 compared; 2 input error (no gauges.h5 or no pressure_P1 in it, no reference).
 """
 import argparse
@@ -75,6 +75,13 @@ def main(argv=None):
         print(f"{label:12s}: ours P = {po:.3f} at T = {to:.3f} ({po * RHO0 * G * H:.0f} Pa at "
               f"t = {to / np.sqrt(G / H):.4f} s); experiment P = {pe:.3f} at T = {te:.3f} "
               f"({pe * RHO0 * G * H:.0f} Pa at t = {te / np.sqrt(G / H):.4f} s)")
+    # The same peaks of a 5 ms running mean of ours (the raw probe carries the weakly
+    # compressible fluid's acoustic spikes, period ~ a few dt; a sensor averages over its face).
+    n = max(1, int(round(0.005 / np.median(np.diff(t))))) if t.size > 1 else 1
+    Ps = np.convolve(np.nan_to_num(P), np.ones(n) / n, mode="same")
+    for label, lo, hi in (("first impact", 0.0, 4.5), ("second peak", 4.5, 6.5)):
+        po, to = peak(T, Ps, lo, hi)
+        print(f"{label:12s}: ours, 5 ms running mean: P = {po:.3f} at T = {to:.3f}")
     # First arrival: the first T where P exceeds 0.1.
     def arrival(T, P):
         idx = np.nonzero(np.nan_to_num(P) > 0.1)[0]
