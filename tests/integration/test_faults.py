@@ -226,6 +226,18 @@ class RestartTest(unittest.TestCase):
                 h5py.File(os.path.join(cut, "coupling.h5"), "r") as fb:
             for col in ("window", "time", "interface_particles", "force_x", "force_y", "residual"):
                 self.assertEqual(fa["windows"][col][()].tobytes(), fb["windows"][col][()].tobytes(), col)
+        # The gauges (gate_tiny samples them every window): the rows up to the checkpoint kept,
+        # the rest written again, as the uninterrupted run wrote them.
+        with h5py.File(os.path.join(whole, "gauges.h5"), "r") as fa, \
+                h5py.File(os.path.join(cut, "gauges.h5"), "r") as fb:
+            self.assertEqual(sorted(fa["gauges"].keys()), sorted(fb["gauges"].keys()))
+            self.assertEqual(len(fa["gauges/time"]), 300)
+            for col in fa["gauges"]:
+                self.assertEqual(fa["gauges"][col][()].tobytes(), fb["gauges"][col][()].tobytes(),
+                                 "gauges.h5 " + col)
+        for csv in ("force.csv", "water_level.csv", "pressure.csv"):
+            self.assertEqual(open(os.path.join(whole, csv)).read(),
+                             open(os.path.join(cut, csv)).read(), csv)
 
 
 if __name__ == "__main__":
