@@ -115,9 +115,10 @@ TEST(GaugeConfig, ForceNeedsItsMomentPoint) {
 
 // Shepard's quotient is a convex combination of the p_j within 2h, so it reproduces a linear
 // field exactly where the weights' first moment Σ W_ij V_j (y_j − y) vanishes: at a point of
-// full support whose neighbourhood is symmetric. Off the lattice's symmetry points the moment is
-// a few 1e-3 h for these kernels on a Δp lattice, so |p − ρ0 g (H − y)| ≤ ρ0 g · 0.02 Δp is the
-// bound asserted in the interior (measured: < 1e-3 Δp). Within 2h of the free surface the support
+// full support whose neighbourhood is symmetric. Off the lattice's symmetry points the first
+// moment of a Δp lattice under these kernels is well under 0.02 Δp, so |p − ρ0 g (H − y)| ≤
+// ρ0 g · 0.02 Δp is the bound asserted in the interior (measured, printed: 0.007 ρ0 g Δp for
+// Wendland, 0.003 for the cubic spline, at h = 1.25 Δp). Within 2h of the free surface the support
 // is cut off above, the centroid lies below the point and the probe reads high, by at most
 // ρ0 g · 2h (its support's extent); on the bed the walls are left out, so it reads low, by less
 // than ρ0 g · 2h.
