@@ -97,6 +97,15 @@ RunResult runCoupled(const std::string& path, const RunOptions& options) {
       if (participant.isCheckpointDue()) saveCheckpoint();
       if (participant.requiresWritingCheckpoint()) saveWindowStart();
       if (participant.requiresReadingCheckpoint()) loadWindowStart();
+      // Implicit schemes: a window's end is final only once the coupler accepted it, i.e. at
+      // the next window's first start (before its state is read): the gauges sample there what
+      // an explicit run samples at the window's end (state, accepted forces, time t_n+1).
+      if (gauges && participant.isImplicit() && participant.isWindowStart() &&
+          participant.isStateFinal() && participant.window() > 0 &&
+          gaugeTimes.due(participant.time())) {
+        const GaugeWriter::Structure s{state.x, state.y, forces.fx, forces.fy};
+        gauges->sample(solver, participant.time(), &s);
+      }
       if (participant.isWindowStart()) {
         // 2. The solid's interface particles at t_n become the moving boundary particles.
         participant.readState(state);  // into last window's arrays
@@ -126,12 +135,18 @@ RunResult runCoupled(const std::string& path, const RunOptions& options) {
         participant.writeForces(forces);
         // Gauges at the first window end at or after each multiple of their interval: the
         // force is this window's, as sent; probes and levels the state at the window's end.
-        if (gauges && gaugeTimes.due(participant.time())) {
+        // (Implicit schemes: at the next window's start, above; this iteration may be redone.)
+        if (gauges && !participant.isImplicit() && gaugeTimes.due(participant.time())) {
           const GaugeWriter::Structure s{state.x, state.y, forces.fx, forces.fy};
           gauges->sample(solver, participant.time(), &s);
         }
       }
       progress.update(solver.time(), solver.stepCount());
+    }
+    // Implicit schemes: the last window, accepted now.
+    if (gauges && participant.isImplicit() && gaugeTimes.due(participant.time())) {
+      const GaugeWriter::Structure s{state.x, state.y, forces.fx, forces.fy};
+      gauges->sample(solver, participant.time(), &s);
     }
     participant.finalize();
   } catch (const std::exception& e) {
