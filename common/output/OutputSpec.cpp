@@ -20,19 +20,19 @@ BlockSpec& add(BlockSpec& b, FieldSpec f) {
 }
 }  // namespace
 
-BlockSpec& BlockSpec::real(std::string n, std::string unit, std::string meaning) {
-  return add(*this, {std::move(n), FieldType::Real, 1, std::move(unit), std::move(meaning), {}});
+BlockSpec& BlockSpec::real(std::string n, std::string unit, std::string about) {
+  return add(*this, {std::move(n), FieldType::Real, 1, std::move(unit), std::move(about), {}});
 }
-BlockSpec& BlockSpec::vector(std::string n, std::string unit, std::string meaning) {
-  return add(*this, {std::move(n), FieldType::Real, 3, std::move(unit), std::move(meaning), {}});
+BlockSpec& BlockSpec::vector(std::string n, std::string unit, std::string about) {
+  return add(*this, {std::move(n), FieldType::Real, 3, std::move(unit), std::move(about), {}});
 }
-BlockSpec& BlockSpec::int32(std::string n, std::string unit, std::string meaning,
+BlockSpec& BlockSpec::int32(std::string n, std::string unit, std::string about,
                             std::vector<Code> codes, bool bitFlags) {
-  return add(*this, {std::move(n), FieldType::Int32, 1, std::move(unit), std::move(meaning),
+  return add(*this, {std::move(n), FieldType::Int32, 1, std::move(unit), std::move(about),
                      std::move(codes), bitFlags});
 }
-BlockSpec& BlockSpec::int64(std::string n, std::string unit, std::string meaning) {
-  return add(*this, {std::move(n), FieldType::Int64, 1, std::move(unit), std::move(meaning), {}});
+BlockSpec& BlockSpec::int64(std::string n, std::string unit, std::string about) {
+  return add(*this, {std::move(n), FieldType::Int64, 1, std::move(unit), std::move(about), {}});
 }
 
 const FieldSpec* BlockSpec::field(const std::string& n) const {

@@ -60,7 +60,7 @@ TEST(SolidWindowRedo, AWindowRedoneFromItsSavedStartRepeatsItsBits) {
   window(s, 0.0, 50);
   checkpoint::StateArchive start;
   s.saveState(start);
-  const int brokenAtStart = s.brokenBonds();
+  const auto brokenAtStart = s.brokenBonds();
   window(s, 1.0);  // iteration 0
   const auto first = state(s);
   s.restoreState(start);
