@@ -1,8 +1,5 @@
 #include "fluid_sph/CaseCheck.hpp"
 
-#include <algorithm>
-#include <cmath>
-
 #include "CaseParticipant.hpp"
 #include "common/config/CaseCheck.hpp"
 #include "common/config/RunDirectory.hpp"
@@ -34,7 +31,7 @@ std::string checkCase(const std::string& path, const RunOptions& options, bool c
         coupling::participantOptions(fc.file, coupling::Role::Fluid, "fluid_sph", dir, &s);
     config::checkEndpointSyntax(o.endpoint, path + ": [coupling] endpoint");
     // Coupled, the fluid ends each step at the window's end: ceil(window / dt) steps a window.
-    const double perWindow = std::max(1.0, std::ceil(s.window / e.timeStep - 1e-9));
+    const double perWindow = config::coupledStepsPerWindow(s.window, e.timeStep);
     e.steps = perWindow * config::stepsTo(fc.caseSettings.endTime, s.window);
     e.detail += ", coupler at " + o.endpoint + ", " +
                 std::to_string(static_cast<long>(perWindow)) + " step(s) a window";

@@ -1,8 +1,5 @@
 #include "solid_dem/CaseCheck.hpp"
 
-#include <algorithm>
-#include <cmath>
-
 #include "CaseParticipant.hpp"
 #include "common/config/CaseCheck.hpp"
 #include "common/config/RunDirectory.hpp"
@@ -33,7 +30,7 @@ std::string checkCase(const SolidCase& c, const config::CaseFile& file, const st
         coupling::participantOptions(file, coupling::Role::Solid, "solid_dem", dir, &s);
     config::checkEndpointSyntax(o.endpoint, c.path + ": [coupling] endpoint");
     // Coupled, the solid takes equal substeps of at most its stable step in each window.
-    const double perWindow = std::max(1.0, std::ceil(s.window / e.timeStep - 1e-9));
+    const double perWindow = config::coupledStepsPerWindow(s.window, e.timeStep);
     e.steps = perWindow * config::stepsTo(c.caseSettings.endTime, s.window);
     e.detail += ", coupler at " + o.endpoint + ", " + std::to_string(static_cast<long>(perWindow)) +
                 " step(s) a window";

@@ -2,6 +2,7 @@
 // What --check prints: the case is valid, and what its run would cost, estimated from the sizes
 // and the project's measured throughput (README, Benchmarks). One human line and one `check:`
 // line of key=value pairs that scripts/run_coupled.sh --check adds up.
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
@@ -41,6 +42,12 @@ struct RunEstimate {
 
 inline double stepsTo(double endTime, double dt) {
   return dt > 0 ? std::ceil(endTime / dt - 1e-9) : 0.0;
+}
+
+/// Steps a side takes in a coupled run: it ends a step at each window's end, so
+/// ceil(window / dt) steps a window (at least one), in every window to endTime.
+inline double coupledStepsPerWindow(double window, double dt) {
+  return std::max(1.0, std::ceil(window / dt - 1e-9));
 }
 
 }  // namespace sphdem::config

@@ -30,11 +30,14 @@ void declare(Schema& s, OutputSettings& o) {
       "Deflate level of \"gzip\": 1 fastest, 9 smallest");
 }
 
+std::string runDirectoryPath(const OutputSettings& o, const CaseSettings& c,
+                             const std::string& override) {
+  return !override.empty() ? override : !o.directory.empty() ? o.directory : "runs/" + c.name;
+}
+
 std::string prepareRunDirectory(const OutputSettings& o, const CaseSettings& c,
                                 const std::string& override) {
-  std::string dir = !override.empty() ? override
-                    : !o.directory.empty() ? o.directory
-                                           : "runs/" + c.name;
+  const std::string dir = runDirectoryPath(o, c, override);
   std::error_code ec;
   const std::string hint = "; choose another --out (or [output] directory)";
   if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec))

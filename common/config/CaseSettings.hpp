@@ -26,8 +26,11 @@ struct OutputSettings {
 void declare(Schema& s, CaseSettings& c);
 void declare(Schema& s, OutputSettings& o);
 
-/// The run directory: `override` if given (command line), else [output] directory, else
-/// runs/<case name>. Created if missing; throws IoError if it cannot be created or written.
+/// The run directory's path: `override` if given (command line), else [output] directory,
+/// else runs/<case name>.
+std::string runDirectoryPath(const OutputSettings& o, const CaseSettings& c,
+                             const std::string& override);
+/// That run directory, created if missing; throws IoError if it cannot be created or written.
 std::string prepareRunDirectory(const OutputSettings& o, const CaseSettings& c,
                                 const std::string& override = {});
 

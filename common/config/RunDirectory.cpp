@@ -11,9 +11,7 @@ namespace sphdem::config {
 
 std::string checkRunDirectory(const OutputSettings& o, const CaseSettings& c,
                               const std::string& override) {
-  const std::string dir = !override.empty() ? override
-                          : !o.directory.empty() ? o.directory
-                                                 : "runs/" + c.name;
+  const std::string dir = runDirectoryPath(o, c, override);
   const std::string hint = "; choose another --out (or [output] directory)";
   namespace fs = std::filesystem;
   std::error_code ec;

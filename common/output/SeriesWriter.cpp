@@ -143,17 +143,26 @@ void SeriesWriter::setAttribute(const std::string& name, double value) {
   H5Fflush(file_, H5F_SCOPE_GLOBAL);
 }
 
-void SeriesWriter::setAttribute(const std::string& name, const std::string& value) {
-  flush();
-  if (H5Aexists(group_, name.c_str()) > 0) H5Adelete(group_, name.c_str());
+namespace {
+
+// A scalar string attribute on `obj`, replacing one of that name.
+void replaceStringAttribute(hid_t obj, const std::string& name, const std::string& value) {
+  if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
   hid_t type = H5Tcopy(H5T_C_S1);
   H5Tset_size(type, value.size() + 1);
   hid_t space = H5Screate(H5S_SCALAR);
-  hid_t a = H5Acreate2(group_, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
+  hid_t a = H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
   H5Awrite(a, type, value.c_str());
   H5Aclose(a);
   H5Sclose(space);
   H5Tclose(type);
+}
+
+}  // namespace
+
+void SeriesWriter::setAttribute(const std::string& name, const std::string& value) {
+  flush();
+  replaceStringAttribute(group_, name, value);
   H5Fflush(file_, H5F_SCOPE_GLOBAL);
 }
 
@@ -163,16 +172,7 @@ void SeriesWriter::setColumnAttribute(const std::string& column, const std::stri
   while (c < columns_.size() && columns_[c] != column) ++c;
   if (c == columns_.size())
     throw std::logic_error("SeriesWriter::setColumnAttribute: no column " + column);
-  const hid_t ds = datasets_[c];
-  if (H5Aexists(ds, name.c_str()) > 0) H5Adelete(ds, name.c_str());
-  hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, value.size() + 1);
-  hid_t space = H5Screate(H5S_SCALAR);
-  hid_t a = H5Acreate2(ds, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
-  H5Awrite(a, type, value.c_str());
-  H5Aclose(a);
-  H5Sclose(space);
-  H5Tclose(type);
+  replaceStringAttribute(datasets_[c], name, value);
   H5Fflush(file_, H5F_SCOPE_GLOBAL);
 }
 

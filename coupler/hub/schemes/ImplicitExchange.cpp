@@ -119,6 +119,17 @@ void ImplicitExchange::sendSolidForces(WindowInterface& iface, std::span<const d
     failValues(v, "coupler's iterate");
 }
 
+void ImplicitExchange::accept(std::uint64_t n, std::uint32_t k, double displacementResidual,
+                              double forceResidual, double busySeconds, WindowRecord& w,
+                              const WindowInterface& iface, const InterfaceForces& forces) {
+  sendVerdict(n, k, true);
+  w.iterations = k + 1;
+  w.displacementResidual = displacementResidual;
+  w.forceResidual = forceResidual;
+  w.relaySeconds = busySeconds;
+  ctx_.recorder.add(w, iface.start(), forces);
+}
+
 void ImplicitExchange::sendVerdict(std::uint64_t n, std::uint32_t k, bool accepted) {
   for (Role r : ParticipantTable::kRoles) {
     v1::Envelope e;

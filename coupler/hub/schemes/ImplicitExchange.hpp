@@ -41,6 +41,11 @@ class ImplicitExchange {
   void sendSolidForces(WindowInterface& iface, std::span<const double> f, std::uint32_t k);
   /// The verdict on iteration k of window n, to both sides.
   void sendVerdict(std::uint64_t n, std::uint32_t k, bool accepted);
+  /// Window n accepted at iteration k: the verdict to both sides, then `w` (with its
+  /// iterations, residuals and the hub's busy time) and the accepted forces into the record.
+  void accept(std::uint64_t n, std::uint32_t k, double displacementResidual, double forceResidual,
+              double busySeconds, WindowRecord& w, const WindowInterface& iface,
+              const InterfaceForces& forces);
 
  private:
   BulkScalars scalars(std::uint64_t n, std::uint32_t k) const;

@@ -50,12 +50,8 @@ void SerialImplicit::runWindow(std::uint64_t n) {
     const Judgement j = control_.judge(n, w.time, k, measured, input, output);
     if (j.accept) {
       control_.endWindow(d, dEnd);
-      exchange.sendVerdict(n, k, true);
-      w.iterations = k + 1;
-      w.displacementResidual = j.displacementResidual;
-      w.forceResidual = j.forceResidual;
-      w.relaySeconds = busy.seconds();
-      ctx_.recorder.add(w, iface.start(), forces);
+      exchange.accept(n, k, j.displacementResidual, j.forceResidual, busy.seconds(), w, iface,
+                      forces);
       accepted_ = std::move(forces);
       lastIds_ = iface.start().ids;
       return;
