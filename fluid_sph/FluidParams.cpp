@@ -1,5 +1,8 @@
 #include "fluid_sph/FluidParams.hpp"
 
+#include <algorithm>
+#include <cctype>
+#include <set>
 #include <sstream>
 
 #include "common/Error.hpp"
@@ -12,9 +15,12 @@ namespace {
 void declareBox(config::Schema& s, BoxSpec& b, bool isWall) {
   s.vec2("min", b.min).unit("m").required().doc("Lower-left corner [x, y]");
   s.vec2("max", b.max).unit("m").required().doc("Upper-right corner [x, y]");
-  if (isWall)
+  if (isWall) {
     s.boolean("gate", b.gate).doc("A gate removed at t = 0: listed for the record, not created");
-  else
+    s.string("name", b.name).doc(
+        "Optional name (letters, digits, _ and -; unique over walls and segments) by which "
+        "[[gauges.force]] walls = [...] measures the fluid's force on this wall");
+  } else
     s.real("head", b.head).unit("m").nonNegative().doc(
         "Hydrostatic start: the free surface lies this far above the block's top, P = ρ0 |g| "
         "(max_y + head − y); 0: the top is the free surface. For water under a floating body, "
@@ -93,7 +99,17 @@ void declare(config::Schema& s, FluidParams& p) {
      t.vec2("a", g.a).unit("m").required().doc("Start point");
      t.vec2("b", g.b).unit("m").required().doc("End point");
      t.boolean("gate", g.gate).doc("A gate removed at t = 0 (not created)");
+     t.string("name", g.name).doc(
+         "Optional name (letters, digits, _ and -; unique over walls and segments) by which "
+         "[[gauges.force]] walls = [...] measures the fluid's force on this wall");
    }).doc("Walls along segments: two layers at Δp/2 on the right of a → b");
+}
+
+bool isPlainName(const std::string& name) {
+  if (name.empty()) return false;
+  return std::all_of(name.begin(), name.end(), [](char ch) {
+    return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-';
+  });
 }
 
 void validate(const FluidParams& p, const std::string& file) {
@@ -120,6 +136,25 @@ void validate(const FluidParams& p, const std::string& file) {
       fail("fluid.segments #" + std::to_string(i + 1),
            "segment a -> b must be at least Δp/2 = " + num(0.5 * p.spacing) + " m long");
   }
+  std::set<std::string> names;
+  auto checkName = [&](const std::string& name, bool gate, const std::string& table) {
+    if (name.empty()) return;
+    if (!isPlainName(name))
+      fail(table, "key 'name' = \"" + name +
+                      "\": a wall name holds only letters, digits, '_' and '-' (it names gauge "
+                      "columns)");
+    if (gate)
+      fail(table, "key 'name' = \"" + name +
+                      "\" is on a gate, which is removed at t = 0: there is no wall to measure");
+    if (!names.insert(name).second)
+      fail(table, "key 'name' = \"" + name +
+                      "\" is used twice; wall names must be unique over [[fluid.walls]] and "
+                      "[[fluid.segments]]");
+  };
+  for (std::size_t i = 0; i < p.walls.size(); ++i)
+    checkName(p.walls[i].name, p.walls[i].gate, "fluid.walls #" + std::to_string(i + 1));
+  for (std::size_t i = 0; i < p.segments.size(); ++i)
+    checkName(p.segments[i].name, p.segments[i].gate, "fluid.segments #" + std::to_string(i + 1));
   for (std::size_t i = 0; i < p.blocks.size(); ++i)
     for (std::size_t j = i + 1; j < p.blocks.size(); ++j) {
       const auto &a = p.blocks[i], &b = p.blocks[j];

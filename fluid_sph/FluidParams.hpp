@@ -16,6 +16,7 @@ struct BoxSpec {
   std::array<double, 2> max{0, 0};
   bool gate = false;  // walls only: a gate removed at t = 0 (not created)
   double head = 0.0;  // blocks only: hydrostatic start from max[1] + head (the free surface)
+  std::string name{};  // walls only: optional, for force gauges ([[gauges.force]] walls)
 };
 
 /// A wall along the segment a → b: two layers of boundary particles at Δp/2 spacing on its
@@ -24,6 +25,7 @@ struct SegmentSpec {
   std::array<double, 2> a{0, 0};
   std::array<double, 2> b{0, 0};
   bool gate = false;
+  std::string name{};  // optional, for force gauges ([[gauges.force]] walls)
 };
 
 struct FluidParams {
@@ -65,8 +67,12 @@ struct FluidParams {
 
 void declare(config::Schema& s, FluidParams& p);
 
+/// A name usable as a column or group name: non-empty, letters, digits, '_' and '-' only.
+bool isPlainName(const std::string& name);
+
 /// Checks what the schema's bounds cannot: at least one fluid block, boxes with max > min and
-/// at least one Δp across, segments of non-zero length, model names. Throws ConfigError naming
+/// at least one Δp across, segments of non-zero length, model names, wall names (plain, unique
+/// over walls and segments together, not on a gate). Throws ConfigError naming
 /// `file`, the table and the key.
 void validate(const FluidParams& p, const std::string& file);
 

@@ -85,7 +85,7 @@ FluidCase loadFluidCase(const std::string& path) {
   c.file.parse("fluid", sf);
   c.file.parse("gauges", sg, false);
   validate(c.fluid, path);
-  validate(c.gauges, path);
+  validate(c.gauges, c.fluid, path);
   return c;
 }
 
@@ -118,9 +118,11 @@ RunResult runCase(const std::string& path, const RunOptions& options) {
       gaugeTimes(fc.gauges.interval);
   std::unique_ptr<GaugeWriter> gauges;
   if (fc.gauges.any()) {
-    if (!fc.gauges.force.empty())
-      spdlog::warn("[[gauges.force]] is sampled in coupled runs only (a standalone fluid has "
-                   "no structure); left out of {}/gauges.h5", dir);
+    for (const auto& f : fc.gauges.force)
+      if (f.onStructure())
+        spdlog::warn("[[gauges.force]] '{}' measures the structure, which a standalone fluid "
+                     "does not have; left out of {}/gauges.h5 (give `walls = [...]` to measure "
+                     "named walls)", f.name, dir);
     gauges = std::make_unique<GaugeWriter>(dir, fc.gauges, false);
   }
   Progress progress("fluid_sph " + cs.name, cs.endTime);

@@ -26,6 +26,7 @@ namespace {
 
 constexpr std::int32_t kFluid = static_cast<std::int32_t>(Kind::Fluid);
 constexpr std::int32_t kStructure = static_cast<std::int32_t>(Kind::Structure);
+constexpr std::int32_t kBoundary = static_cast<std::int32_t>(Kind::Boundary);
 // Neighbour loops: lists are evaluated kBlock neighbours at a time (gather, vectorised pair
 // terms, ordered sums); each thread takes kChunk at a time of its range (forListRanges).
 constexpr std::size_t kBlock = 64;
@@ -137,7 +138,7 @@ FluidSolver::FluidSolver(const FluidParams& params, std::array<double, 2> gravit
     throw ConfigError(file + ": [fluid] the sound speed is zero: give reference_velocity > 0 "
                              "or gravity and a fluid depth");
   if (params_.boundaryMassFactor == 0) params_.boundaryMassFactor = autoMassFactor();
-  ps_ = buildParticles(params_, eos_, std::hypot(gravity[0], gravity[1]), file);
+  ps_ = buildParticles(params_, eos_, std::hypot(gravity[0], gravity[1]), file, &namedWalls_);
   initialise();
 }
 
@@ -735,6 +736,45 @@ SPHDEM_LOOP_CLONES std::array<double, 2> FluidSolver::forceRange(const K& kernel
     }
   }
   return {maxA2, maxV2};
+}
+
+// ---- walls --------------------------------------------------------------------------------
+
+void FluidSolver::forcesOnWalls(std::vector<double>& fx, std::vector<double>& fy) const {
+  std::visit([&](const auto& k) { forcesOnWallsWith(k, fx, fy); }, kernel_);
+}
+
+// The pair law of forceRange (g_ij above), one pair at a time: i fluid, b a wall neighbour.
+template <class K>
+void FluidSolver::forcesOnWallsWith(const K& kernel, std::vector<double>& fx,
+                                    std::vector<double>& fy) const {
+  const ParticleSet& s = ps_;
+  const std::size_t n = s.size();
+  fx.assign(n, 0.0);
+  fy.assign(n, 0.0);
+  const bool art = artificial_.alphaCh > 0;
+  const bool clump = antiClump_.epsilon > 0;
+  const bool clump4 = antiClump_.exponent == 4;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (s.kind[i] != kFluid) continue;
+    const double pi = s.p[i] / (s.rho[i] * s.rho[i]);
+    for (const std::int32_t b : list_.of(i)) {
+      if (s.kind[b] != kBoundary) continue;
+      const double dx = s.x[i] - s.x[b], dy = s.y[i] - s.y[b];
+      const double r2 = dx * dx + dy * dy, r = std::sqrt(r2);
+      const double f = kernel.gradFactor(r);
+      const double pij = pi + s.p[b] / (s.rho[b] * s.rho[b]);
+      double rij = 0.0;
+      if (clump) rij = clump4 ? antiClump_.term4(pij, kernel.wInside(r)) : antiClump_.term(pij, kernel.w(r));
+      const double dvx = s.vx[i] - s.vx[b], dvy = s.vy[i] - s.vy[b];
+      const double piij = art ? artificial_.pi(s.rho[i], s.rho[b], dvx * dx + dvy * dy, r2) : 0.0;
+      const double s1 = -(pij + rij + piij) * f;
+      const double s2 = viscosity_.coefficient(s.rho[i], s.rho[b], f, r2);
+      const double mm = s.m[i] * s.m[b];
+      fx[b] -= mm * (s1 * dx + s2 * dvx);  // the opposite of the wall's force on i
+      fy[b] -= mm * (s1 * dy + s2 * dvy);
+    }
+  }
 }
 
 // ---- coupling -----------------------------------------------------------------------------

@@ -91,6 +91,17 @@ class FluidSolver {
   /// Mass given to wall and structure particles [kg].
   double wallParticleMass() const { return wallMass_; }
 
+  // ---- walls -------------------------------------------------------------------------------
+  /// The named walls of the case geometry (none when the particles were given).
+  const std::vector<NamedWall>& namedWalls() const { return namedWalls_; }
+  /// For each fixed wall particle, by array index, the force [N] the fluid particles exert on
+  /// it at the current state: f_b = −Σ_{i fluid} m_i m_b g_ib, the reaction of the wall's pair
+  /// forces on the fluid (the pair law of the force pass, evaluated here from the particle
+  /// arrays, so with v^{n+1} where the step's own pass had v^{n+1/2}: a difference in the small
+  /// viscous term only). 0 for every other particle. One pass over the fluid's neighbour lists,
+  /// serial, for gauges; it changes nothing.
+  void forcesOnWalls(std::vector<double>& fx, std::vector<double>& fy) const;
+
   // ---- state and diagnostics -------------------------------------------------------------
   const ParticleSet& particles() const { return ps_; }
   double time() const { return time_; }
@@ -165,12 +176,15 @@ class FluidSolver {
   std::array<double, 2> forceRange(const K& kernel, bool kick, double halfDt, std::size_t lo,
                                    std::size_t hi);
   template <class K> void boundaryPressureWith(const K& kernel);
+  template <class K>
+  void forcesOnWallsWith(const K& kernel, std::vector<double>& fx, std::vector<double>& fy) const;
   void updateStructureIndex();
   void removeStructureParticles();
 
   FluidParams params_;
   std::array<double, 2> gravity_;
   GeometryInfo geometry_;
+  std::vector<NamedWall> namedWalls_;
   AnyKernel kernel_;
   Eos_Tait eos_;
   Viscosity_Morris1997 viscosity_;

@@ -53,9 +53,16 @@ std::vector<Column> forceColumns(const GaugeParams& g) {
     std::ostringstream at;
     at.precision(10);
     at << "(" << f.momentPoint[0] << ", " << f.momentPoint[1] << ") m";
-    const std::string what =
+    std::string what =
         " of the fluid on the structure (sum over its interface particles, averaged over the "
         "coupling window ending at time; per unit depth)";
+    if (!f.onStructure()) {
+      std::string names;
+      for (const auto& w : f.walls) names += (names.empty() ? "" : ", ") + w;
+      what = " of the fluid on the walls " + names +
+             " (sum over their particles of the reaction of the wall-fluid pair forces, at "
+             "time; per unit depth)";
+    }
     c.push_back({"force_x_" + f.name, "N", "Force x" + what});
     c.push_back({"force_y_" + f.name, "N", "Force y" + what});
     c.push_back({"moment_z_" + f.name, "N m",
@@ -72,11 +79,13 @@ std::string csvNumber(double v) {
   return o.str();
 }
 
-bool goodName(const std::string& n) {
-  if (n.empty()) return false;
-  return std::all_of(n.begin(), n.end(), [](char ch) {
-    return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-';
-  });
+// Whether particle `id` belongs to one of the walls gauge `f` names.
+bool onWalls(const ForceGaugeSpec& f, const std::vector<NamedWall>& named, std::int64_t id) {
+  for (const auto& w : named)
+    if (id >= w.firstId && id < w.firstId + w.count &&
+        std::find(f.walls.begin(), f.walls.end(), w.name) != f.walls.end())
+      return true;
+  return false;
 }
 
 }  // namespace
@@ -100,17 +109,21 @@ void declare(config::Schema& s, GaugeParams& g) {
      t.string("name", f.name).required().doc("Gauge name (letters, digits, _ and -), unique");
      t.vec2("moment_point", f.momentPoint).unit("m").required().doc(
          "Point [x, y] the moment is taken about (e.g. the structure's clamp)");
-   }).doc("Coupled runs only: force (Σ over the interface particles of the fluid's force, as "
-          "sent to the solid) and moment on the structure");
+     t.stringList("walls", f.walls).doc(
+         "Names of [[fluid.walls]] / [[fluid.segments]] whose force is summed; empty (the "
+         "default): the structure, in coupled runs");
+   }).doc("Force and moment of the fluid on the structure (coupled runs: Σ over the interface "
+          "particles of the force sent to the solid) or on named walls (any run: Σ over their "
+          "particles of the reaction of the wall-fluid pair forces)");
 }
 
-void validate(const GaugeParams& g, const std::string& file) {
+void validate(const GaugeParams& g, const FluidParams& fluid, const std::string& file) {
   auto check = [&](const std::string& table, const auto& list) {
     std::set<std::string> seen;
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string at = file + ": [gauges." + table + " #" + std::to_string(i + 1) + "] ";
       const std::string& n = list[i].name;
-      if (!goodName(n))
+      if (!isPlainName(n))
         throw ConfigError(at + "key 'name' = \"" + n +
                           "\": a gauge name must be non-empty and hold only letters, digits, "
                           "'_' and '-' (it names a column of gauges.h5)");
@@ -122,6 +135,19 @@ void validate(const GaugeParams& g, const std::string& file) {
   check("pressure", g.pressure);
   check("water_level", g.waterLevel);
   check("force", g.force);
+  std::set<std::string> walls;
+  for (const auto& w : fluid.walls) walls.insert(w.name);
+  for (const auto& sg : fluid.segments) walls.insert(sg.name);
+  walls.erase("");
+  for (std::size_t i = 0; i < g.force.size(); ++i)
+    for (const auto& w : g.force[i].walls)
+      if (!walls.count(w)) {
+        std::string known;
+        for (const auto& k : walls) known += (known.empty() ? "" : ", ") + k;
+        throw ConfigError(file + ": [gauges.force #" + std::to_string(i + 1) + "] key 'walls': \"" +
+                          w + "\" names no wall; the named [[fluid.walls]] and [[fluid.segments]] "
+                          "are: " + (known.empty() ? "none (give a wall `name = \"...\"`)" : known));
+      }
 }
 
 double probePressure(const ParticleSet& ps, const Kernel& kernel, double x, double y) {
@@ -178,7 +204,8 @@ GaugeWriter::GaugeWriter(const std::string& dir, const GaugeParams& g, bool coup
 GaugeWriter::~GaugeWriter() = default;
 
 void GaugeWriter::open(const std::string& dir, std::size_t keepRows, bool resume) {
-  if (!coupled_) params_.force.clear();
+  if (!coupled_)  // a standalone run has no structure
+    std::erase_if(params_.force, [](const ForceGaugeSpec& f) { return f.onStructure(); });
   struct GaugeKind {
     std::string file;
     std::vector<Column> columns;
@@ -234,11 +261,22 @@ void GaugeWriter::sample(const FluidSolver& solver, double t, const Structure* s
     pressure.push_back(probePressure(ps, solver.kernel(), p.point[0], p.point[1]));
   for (const auto& l : params_.waterLevel)
     level.push_back(waterLevel(ps, solver.params().spacing, l.x));
+  std::vector<double> wallFx, wallFy, gx, gy, gfx, gfy;
   for (const auto& f : params_.force) {
     std::array<double, 3> fm{kNaN, kNaN, kNaN};
-    if (structure)
-      fm = forceAndMoment(structure->x, structure->y, structure->fx, structure->fy,
-                          f.momentPoint);
+    if (f.onStructure()) {
+      if (structure)
+        fm = forceAndMoment(structure->x, structure->y, structure->fx, structure->fy,
+                            f.momentPoint);
+    } else {
+      if (wallFx.empty()) solver.forcesOnWalls(wallFx, wallFy);
+      gx.clear(), gy.clear(), gfx.clear(), gfy.clear();
+      for (std::size_t i = 0; i < ps.size(); ++i)
+        if (onWalls(f, solver.namedWalls(), ps.id[i]))
+          gx.push_back(ps.x[i]), gy.push_back(ps.y[i]), gfx.push_back(wallFx[i]),
+              gfy.push_back(wallFy[i]);
+      fm = forceAndMoment(gx, gy, gfx, gfy, f.momentPoint);
+    }
     force.insert(force.end(), fm.begin(), fm.end());
   }
   std::vector<double> row{t};

@@ -17,6 +17,10 @@
 //     solid (so F_x is coupling.h5's force_x of that window); moment about the declared point c,
 //     M_z = Σ_i (x_i − c_x) f_y,i − (y_i − c_y) f_x,i, with x_i the particles' positions during
 //     the window. One structure: the fluid sees every solid interface particle as one set.
+//   force on named walls (any run; `walls = [...]` names [[fluid.walls]] / [[fluid.segments]]):
+//     the same sums over those walls' particles of f_b = −Σ_i m_i m_b g_ib, the reaction of the
+//     pair forces the wall exerts on the fluid (FluidSolver::forcesOnWalls), at the sample's
+//     state (instantaneous, not averaged).
 #include <array>
 #include <cmath>
 #include <fstream>
@@ -26,6 +30,7 @@
 #include <vector>
 
 #include "common/config/Schema.hpp"
+#include "fluid_sph/FluidParams.hpp"
 
 namespace sphdem::output {
 class SeriesWriter;
@@ -48,6 +53,8 @@ struct LevelGaugeSpec {
 struct ForceGaugeSpec {
   std::string name;
   std::array<double, 2> momentPoint{0, 0};
+  std::vector<std::string> walls;  // named walls; empty: the structure (coupled runs)
+  bool onStructure() const { return walls.empty(); }
 };
 
 /// The [gauges] section.
@@ -61,8 +68,9 @@ struct GaugeParams {
 
 void declare(config::Schema& s, GaugeParams& g);
 /// Names: non-empty, unique within their kind, letters/digits/_/- only (they become column
-/// names). Throws ConfigError naming `file`, the table and the key.
-void validate(const GaugeParams& g, const std::string& file);
+/// names); a force gauge's walls named in `fluid`'s walls or segments. Throws ConfigError
+/// naming `file`, the table and the key.
+void validate(const GaugeParams& g, const FluidParams& fluid, const std::string& file);
 
 /// The pressure probe above, over `ps`'s fluid particles [Pa]; NaN when none lies within the
 /// kernel support of (x, y).
@@ -79,8 +87,8 @@ std::array<double, 3> forceAndMoment(std::span<const double> x, std::span<const 
 /// flushed one by one, so a killed run keeps what it sampled.
 class GaugeWriter {
  public:
-  /// Creates <dir>/gauges.h5 and the CSVs of the declared kinds. `coupled`: force gauges are
-  /// sampled (standalone runs have no structure; their force gauges are refused by the caller).
+  /// Creates <dir>/gauges.h5 and the CSVs of the declared kinds. `coupled`: force gauges on the
+  /// structure are sampled (a standalone run has none: they are left out; the caller warns).
   GaugeWriter(const std::string& dir, const GaugeParams& g, bool coupled);
   /// Restart: continues the files of an earlier run after their first `keepRows` rows.
   GaugeWriter(const std::string& dir, const GaugeParams& g, bool coupled, std::size_t keepRows);
@@ -88,8 +96,9 @@ class GaugeWriter {
   GaugeWriter(const GaugeWriter&) = delete;
   GaugeWriter& operator=(const GaugeWriter&) = delete;
 
-  /// One row at time t: the probes and levels of `solver`'s state; with `structure`, the force
-  /// gauges from the interface particles' positions and forces (coupled runs).
+  /// One row at time t: the probes, levels and wall forces of `solver`'s state; with
+  /// `structure`, the structure's force gauges from the interface particles' positions and
+  /// forces (coupled runs).
   struct Structure {
     std::span<const double> x, y, fx, fy;
   };

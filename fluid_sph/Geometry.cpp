@@ -39,11 +39,14 @@ void fillBox(const BoxSpec& b, double s, F&& f) {
 }  // namespace
 
 ParticleSet buildParticles(const FluidParams& p, const Eos_Tait& eos, double gravity,
-                           const std::string& file) {
+                           const std::string& file, std::vector<NamedWall>* named) {
   ParticleSet ps;
+  std::int64_t nextId = 0;
+  auto record = [&](const std::string& name, std::int64_t first) {
+    if (named && !name.empty()) named->push_back({name, first, nextId - first});
+  };
   const double dp = p.spacing, rho0 = p.referenceDensity;
   std::vector<int> source;  // which block/wall made each particle (for messages)
-  std::int64_t nextId = 0;
   for (std::size_t k = 0; k < p.blocks.size(); ++k) {
     const double top = p.blocks[k].max[1] + p.blocks[k].head;  // the free surface above it
     fillBox(p.blocks[k], dp, [&](double x, double y) {
@@ -57,10 +60,12 @@ ParticleSet buildParticles(const FluidParams& p, const Eos_Tait& eos, double gra
   const double s = 0.5 * dp;
   for (std::size_t k = 0; k < p.walls.size(); ++k) {
     if (p.walls[k].gate) continue;  // removed at t = 0
+    const std::int64_t first = nextId;
     fillBox(p.walls[k], s, [&](double x, double y) {
       ps.add(Kind::Boundary, x, y, rho0, 0.0, mb, nextId++);
       source.push_back(1000000 + static_cast<int>(k));
     });
+    record(p.walls[k].name, first);
   }
   for (std::size_t k = 0; k < p.segments.size(); ++k) {
     const auto& g = p.segments[k];
@@ -69,6 +74,7 @@ ParticleSet buildParticles(const FluidParams& p, const Eos_Tait& eos, double gra
     const double len = std::hypot(dx, dy);
     const double tx = dx / len, ty = dy / len, nx = ty, ny = -tx;  // right-hand normal
     const int n = std::max(1, static_cast<int>(std::floor(len / s + 1e-6)));
+    const std::int64_t first = nextId;
     for (int layer = 0; layer < 2; ++layer)
       for (int i = 0; i < n; ++i) {
         const double along = (i + 0.5) * s, off = (layer + 0.5) * s;
@@ -76,6 +82,7 @@ ParticleSet buildParticles(const FluidParams& p, const Eos_Tait& eos, double gra
                rho0, 0.0, mb, nextId++);
         source.push_back(2000000 + static_cast<int>(k));
       }
+    record(g.name, first);
   }
   // Overlap check: fluid–wall pairs closer than Δp/2 and wall–wall pairs closer than Δp/4 mean
   // the geometry puts particles on top of each other.

@@ -13,7 +13,9 @@
 //  - gates (walls or segments with gate = true) are removed at t = 0: not created.
 // Boundary particles have ρ = ρ0, P = 0 (the EOS at ρ0), v = 0 and mass factor · ρ0 Δp².
 #include <array>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "fluid_sph/Eos_Tait.hpp"
 #include "fluid_sph/FluidParams.hpp"
@@ -32,9 +34,18 @@ struct GeometryInfo {
 
 GeometryInfo describeGeometry(const FluidParams& p);
 
+/// The particles of one named wall ([[fluid.walls]] or [[fluid.segments]] with `name`): ids
+/// firstId … firstId + count − 1 (ids are stable; the solver reorders indices, not ids).
+struct NamedWall {
+  std::string name;
+  std::int64_t firstId = 0;
+  std::int64_t count = 0;
+};
+
 /// Builds every particle. Throws ConfigError naming `file` when a wall overlaps a fluid block or
-/// another wall (particles closer than the lattice allows).
+/// another wall (particles closer than the lattice allows). With `named`, also lists the named
+/// walls' particles, in the order of the case file (walls, then segments).
 ParticleSet buildParticles(const FluidParams& p, const Eos_Tait& eos, double gravity,
-                           const std::string& file);
+                           const std::string& file, std::vector<NamedWall>* named = nullptr);
 
 }  // namespace sphdem::fluid

@@ -17,7 +17,7 @@ import sys
 KINDS = [  # (prefix of the columns, file, title)
     ("pressure_", "pressure.png", "Pressure probes"),
     ("water_level_", "water_level.png", "Water level"),
-    ("force_", "force.png", "Force and moment on the structure"),
+    ("force_", "force.png", "Force and moment on the structure and walls"),
 ]
 
 

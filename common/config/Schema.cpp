@@ -20,6 +20,7 @@ const char* typeName(ParamType t) {
     case ParamType::Choice: return "name";
     case ParamType::Vec2: return "[x, y]";
     case ParamType::RealList: return "list of numbers";
+    case ParamType::StringList: return "list of strings";
     case ParamType::Table: return "table";
     case ParamType::TableList: return "array of tables";
   }
@@ -319,6 +320,31 @@ Param& Schema::realList(std::string key, std::vector<double>& target) {
       double v = numberOf(e, at, self.key_, self.unit_);
       self.checkNumber(v, at, e);
       out.push_back(v);
+    }
+    target = std::move(out);
+  };
+  return p;
+}
+
+Param& Schema::stringList(std::string key, std::vector<std::string>& target) {
+  Param& p = add(std::move(key), ParamType::StringList);
+  p.defaultText_ = [&target] {
+    std::string s = "[";
+    for (std::size_t i = 0; i < target.size(); ++i) s += (i ? ", \"" : "\"") + target[i] + "\"";
+    return s + "]";
+  };
+  p.assign_ = [&target](const toml::node& n, const Location& at, const Param& self) {
+    const toml::array* a = n.as_array();
+    if (!a) fail(at, &n, "key '" + self.key_ + "' must be a list of strings, got " + shown(n));
+    if (a->size() < self.minLength_)
+      fail(at, &n, "key '" + self.key_ + "' needs at least " + std::to_string(self.minLength_) +
+                       " entries, got " + std::to_string(a->size()));
+    std::vector<std::string> out;
+    for (const auto& e : *a) {
+      if (!e.is_string())
+        fail(at, &e, "key '" + self.key_ + "' must be a list of strings; an entry is " +
+                         shown(e));
+      out.push_back(*e.value<std::string>());
     }
     target = std::move(out);
   };

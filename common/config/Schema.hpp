@@ -27,7 +27,8 @@ class table;
 
 namespace sphdem::config {
 
-enum class ParamType { Real, Integer, Boolean, String, Choice, Vec2, RealList, Table, TableList };
+enum class ParamType { Real, Integer, Boolean, String, Choice, Vec2, RealList, StringList, Table,
+                       TableList };
 
 /// Where a table sits, for messages: "configs/gate.toml: [solid.walls #2]".
 struct Location {
@@ -93,6 +94,7 @@ class Schema {
   /// A 2-vector written [x, y].
   Param& vec2(std::string key, std::array<double, 2>& target);
   Param& realList(std::string key, std::vector<double>& target);
+  Param& stringList(std::string key, std::vector<std::string>& target);
 
   /// A sub-table `[section.key]` parsed by `declare(schema, element)`.
   template <class T>

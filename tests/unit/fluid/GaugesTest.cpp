@@ -1,5 +1,6 @@
 // Gauges (fluid_sph/Gauges.hpp): the [gauges] keys and their error messages; the pressure probe
-// on a hydrostatic column; the water level of a still tank; force and moment by hand.
+// on a hydrostatic column; the water level of a still tank; force and moment by hand; the force
+// on named walls of a still tank against its weight and hydrostatic thrust.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,7 +9,9 @@
 
 #include "common/Error.hpp"
 #include "common/config/CaseFile.hpp"
+#include "fluid_sph/FluidSolver.hpp"
 #include "fluid_sph/Gauges.hpp"
+#include <map>
 #include "fluid_sph/KernelRegistry.hpp"
 #include "fluid_sph/ParticleSet.hpp"
 
@@ -22,7 +25,9 @@ GaugeParams parse(const std::string& toml) {
   config::Schema s;
   declare(s, g);
   config::CaseFile::fromString(toml, "tank.toml").parse("gauges", s, false);
-  validate(g, "tank.toml");
+  FluidParams fluid;
+  fluid.segments.push_back({{0, 0}, {1, 0}, false, "bed"});
+  validate(g, fluid, "tank.toml");
   return g;
 }
 
@@ -175,4 +180,137 @@ TEST(GaugeForce, SumAndMomentByHand) {
   EXPECT_DOUBLE_EQ(a[2], -1);
   auto b = forceAndMoment(x, y, fx, fy, {1, 1});
   EXPECT_DOUBLE_EQ(b[2], 0);
+}
+
+// Wall names and the walls a force gauge names are checked against each other.
+TEST(GaugeWallForce, NamesAreChecked) {
+  auto gaugeError = [](const std::string& walls) {
+    GaugeParams g;
+    config::Schema sch;
+    declare(sch, g);
+    try {
+      config::CaseFile::fromString("[[gauges.force]]\nname = \"f\"\nmoment_point = [0, 0]\n"
+                                   "walls = " + walls + "\n", "tank.toml")
+          .parse("gauges", sch, false);
+      FluidParams fluid;
+      fluid.segments.push_back({{0, 0}, {1, 0}, false, "bed"});
+      fluid.walls.push_back({{0, 0}, {1, 1}, false, 0.0, "block"});
+      validate(g, fluid, "tank.toml");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(gaugeError("[\"bed\", \"block\"]"), "no error");
+  expectHas(gaugeError("[\"downstream\"]"),
+            {"tank.toml", "[gauges.force #1]", "'walls'", "downstream", "bed, block"});
+  expectHas(gaugeError("[1]"), {"tank.toml", "walls", "list of strings"});
+
+  auto fluidError = [](FluidParams p) {
+    p.spacing = 0.01;
+    p.blocks.push_back({{0, 0}, {0.5, 0.5}, false});
+    try {
+      fluid::validate(p, "tank.toml");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  FluidParams twice;
+  twice.segments.push_back({{0, 0}, {1, 0}, false, "bed"});
+  twice.walls.push_back({{0, -1}, {1, -0.5}, false, 0.0, "bed"});
+  expectHas(fluidError(twice), {"tank.toml", "[fluid.segments #1]", "'name'", "bed", "twice"});
+  FluidParams spaced;
+  spaced.segments.push_back({{0, 0}, {1, 0}, false, "the bed"});
+  expectHas(fluidError(spaced), {"tank.toml", "[fluid.segments #1]", "the bed", "letters"});
+  FluidParams gate;
+  gate.walls.push_back({{0.6, 0}, {0.61, 0.5}, true, 0.0, "gate"});
+  expectHas(fluidError(gate), {"tank.toml", "[fluid.walls #1]", "gate", "removed at t = 0"});
+}
+
+namespace {
+
+// Water W = 0.2 m wide, H = 0.1 m deep, Δp = 5 mm, in a tank of three named segments (the
+// geometry of configs/still_tank.toml at a smaller scale), as the case file builds it.
+FluidSolver namedTank() {
+  FluidParams p;
+  p.spacing = 0.005;
+  p.blocks.push_back({{0.0, 0.0}, {0.2, 0.1}, false});
+  p.segments.push_back({{-0.01, 0.0}, {0.21, 0.0}, false, "bed"});
+  p.segments.push_back({{0.2, 0.0}, {0.2, 0.2}, false, "right"});
+  p.segments.push_back({{0.0, 0.2}, {0.0, 0.0}, false, "left"});
+  return FluidSolver(p, {0.0, -kG});
+}
+
+// {F_x, F_y, M_z about c} of the fluid on each named wall.
+std::map<std::string, std::array<double, 3>> wallForces(const FluidSolver& s,
+                                                        std::array<double, 2> c = {0, 0}) {
+  std::vector<double> fx, fy;
+  s.forcesOnWalls(fx, fy);
+  const auto& ps = s.particles();
+  std::map<std::string, std::array<double, 3>> out;
+  for (const auto& w : s.namedWalls()) {
+    std::vector<double> x, y, gx, gy;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.id[i] >= w.firstId && ps.id[i] < w.firstId + w.count)
+        x.push_back(ps.x[i]), y.push_back(ps.y[i]), gx.push_back(fx[i]), gy.push_back(fy[i]);
+    out[w.name] = forceAndMoment(x, y, gx, gy, c);
+  }
+  return out;
+}
+
+}  // namespace
+
+// Newton's third law for the whole fluid: Σ_i m_i a_i = (walls on fluid) + M g, so the walls
+// carry F = M g − Σ m_i a_i. At the start v = 0, so the gauge's pair law (with v^{n+1}) and the
+// step's (with v^{n+1/2}) agree and the identity holds to round-off: |error| ≤ 1e-12 M g.
+TEST(GaugeWallForce, WallsCarryWhatTheFluidDoesNotAccelerate) {
+  const FluidSolver s = namedTank();
+  const auto f = wallForces(s);
+  const auto& ps = s.particles();
+  double max = 0, may = 0, mass = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.kind[i] == static_cast<std::int32_t>(Kind::Fluid))
+      max += ps.m[i] * ps.ax[i], may += ps.m[i] * ps.ay[i], mass += ps.m[i];
+  double sx = 0, sy = 0;
+  for (const auto& [name, v] : f) sx += v[0], sy += v[1];
+  EXPECT_NEAR(sx, -max, 1e-12 * mass * kG);
+  EXPECT_NEAR(sy, -mass * kG - may, 1e-12 * mass * kG);
+  EXPECT_EQ(f.size(), 3u);
+}
+
+// The hydrostatic thrust on a side wall is ½ ρ0 g H² per unit depth (49.05 N here) acting at
+// H/3 above the bed; the bed and walls together carry the weight M g. The tank rings after the
+// start (acoustic and sloshing waves, ±10 % in the bed force), so the figures are averaged over
+// 0.1–0.3 s; over that window ∫ Σ m a dt = Δ(Σ m v) is small. Measured: vertical total
+// −196.78 vs M g = 196.69 N (0.05 %), right wall 48.59 N (−0.9 %), centre of pressure 33.9 mm vs
+// 33.3 (0.14 Δp), left = −right to round-off (a symmetric tank). Asserted: the weight within
+// 1 %, the thrust within 2 % (the wall model's resolution: its first layer Δp/4 off the line),
+// the centre of pressure within Δp/2, the symmetry to 1e-9 of the thrust.
+TEST(GaugeWallForce, StillTankThrustAndWeight) {
+  FluidSolver s = namedTank();
+  double mass = 0;
+  for (std::size_t i = 0; i < s.particles().size(); ++i)
+    if (s.particles().kind[i] == static_cast<std::int32_t>(Kind::Fluid)) mass += s.particles().m[i];
+  const double thrust = 0.5 * kRho0 * kG * 0.1 * 0.1;
+  double T = 0, vertical = 0, right = 0, left = 0, moment = 0;
+  while (s.time() < 0.3) {
+    const double dt = s.stableTimeStep();
+    s.step(dt);
+    if (s.time() <= 0.1) continue;
+    const auto f = wallForces(s, {0.2, 0.0});  // moments about the right wall's foot
+    for (const auto& [name, v] : f) vertical += v[1] * dt;
+    right += f.at("right")[0] * dt;
+    left += f.at("left")[0] * dt;
+    moment += f.at("right")[2] * dt;
+    T += dt;
+  }
+  std::cout << "vertical " << vertical / T << " N (M g " << mass * kG << "), right wall "
+            << right / T << " N (1/2 rho g H^2 = " << thrust << "), centre of pressure "
+            << -moment / right << " m\n";
+  EXPECT_NEAR(-vertical / T, mass * kG, 0.01 * mass * kG);
+  EXPECT_NEAR(right / T, thrust, 0.02 * thrust);
+  EXPECT_NEAR(left / T, -right / T, 1e-9 * thrust);
+  // About the foot M_z = Σ (x − 0.2) f_y − y f_x; the f_y lever is under Δp: −M_z/F_x ≈ y_cp.
+  EXPECT_NEAR(-moment / right, 0.1 / 3.0, 0.5 * 0.005);
 }
