@@ -6,6 +6,7 @@ add_library(sphdem_common
   config/CaseSettings.cpp
   config/CouplingSettings.cpp
   config/RunDirectory.cpp
+  config/RunLock.cpp
   checkpoint/StateArchive.cpp
   output/SeriesWriter.cpp
   output/FrameWriter.cpp

@@ -27,6 +27,12 @@ class IoError : public UserError {
   using UserError::UserError;
 };
 
+/// The run directory is in use by another process of the same role (config::RunLock).
+class RunDirectoryBusy : public UserError {
+ public:
+  using UserError::UserError;
+};
+
 /// The simulation left its valid range (NaN, a particle outside the domain, density past a
 /// bound). The message names the step, particle and quantity.
 class NumericalError : public std::runtime_error {

@@ -7,6 +7,7 @@
 #include "Replay.hpp"
 #include "acceleration/AccelerationRegistry.hpp"
 #include "schemes/ImplicitOptions.hpp"
+#include "common/config/RunLock.hpp"
 #include "common/CommandLine.hpp"
 #include "common/Error.hpp"
 #include "common/ExitCodes.hpp"
@@ -144,6 +145,8 @@ int main(int argc, char** argv) {
       return kSuccess;
     }
     std::string runDir = config::prepareRunDirectory(output, caseSettings, outDir);
+    // One coupler per run directory (a second would take over coupler.ipc and coupling.h5).
+    const config::RunLock lock(runDir, replayPath.empty() ? "coupler" : "replay");
     setupLogging("coupler", logLevel,
                  runDir + (replayPath.empty() ? "/coupler.log" : "/replay.log"));
 

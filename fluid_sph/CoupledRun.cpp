@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "CaseParticipant.hpp"
+#include "common/config/RunLock.hpp"
 #include "common/Error.hpp"
 #include "common/checkpoint/StateArchive.hpp"
 #include "common/Progress.hpp"
@@ -28,6 +29,7 @@ RunResult runCoupled(const std::string& path, const RunOptions& options) {
   const config::OutputSettings& os = fc.output;
   const FluidParams& fp = fc.fluid;
   const std::string dir = config::prepareRunDirectory(os, cs, options.outDir);
+  const config::RunLock lock(dir, "fluid");  // one fluid per run directory
   FluidSolver solver(fp, cs.gravity, path);
   spdlog::info("fluid (coupled): {} fluid + {} boundary particles, dp = {} m, h = {} m, c_s = {:.3f} m/s",
                solver.particles().count(Kind::Fluid), solver.particles().count(Kind::Boundary),

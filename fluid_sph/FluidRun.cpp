@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/config/RunLock.hpp"
 #include "common/Error.hpp"
 #include "common/Progress.hpp"
 #include "common/config/CaseFile.hpp"
@@ -98,6 +99,7 @@ RunResult runCase(const std::string& path, const RunOptions& options) {
   const FluidParams& fp = fc.fluid;
   if (options.endTime >= 0) cs.endTime = options.endTime;
   const std::string dir = config::prepareRunDirectory(os, cs, options.outDir);
+  const config::RunLock lock(dir, "fluid");  // one fluid per run directory
   {
     std::ofstream copy(dir + "/case.toml");
     copy << file.text();

@@ -33,6 +33,7 @@
 # Exit status: 0 success; otherwise that of the program that failed first (README, "Exit
 # codes": 1 run-time failure, 2 input error, 3 peer failure), 2 for a wrong command line.
 set -uo pipefail
+invocation="$0 $*"
 
 # The header above, up to its first line that is not a comment.
 usage() { awk 'NR > 1 && !/^#/ { exit } NR > 1 { sub(/^# ?/, ""); print }' "$0"; exit "${1:-2}"; }
@@ -161,6 +162,25 @@ if [ $check -eq 1 ]; then
   exit $status
 fi
 mkdir -p "$out" || { echo "run_coupled: cannot create run directory '$out'" >&2; exit 2; }
+# One stack per run directory: a second one would delete the first one's coupler.ipc and write
+# into its HDF5 files. flock on DIR/.lock.stack, held on fd 9 by this script and the three
+# programs it starts (inherited), so the lock lasts while any of them runs, and goes with the
+# last (kill -9 too). Each program also locks DIR/.lock.<role> itself (common/config/RunLock).
+lock_note() {  # the holder's note on one line: pid P (command, started T)
+  awk '/^pid /{p=$2} /^command /{sub(/^command /,""); c=$0} /^started /{t=$2}
+       END { if (p == "") print "a process that has not written its name yet";
+             else printf "pid %s (%s, started %s)\n", p, c, t }' "$1" 2>/dev/null
+}
+if ! exec 9<>"$out/.lock.stack"; then
+  echo "run_coupled: cannot create the lock file $out/.lock.stack" >&2; exit 2
+fi
+if ! flock -n 9; then
+  echo "run_coupled: $out is in use by another coupled run: $(lock_note "$out/.lock.stack");" \
+       "wait for it to finish, stop it, or choose another --out" >&2
+  exit 2
+fi
+printf 'pid %s\ncommand %s\nstarted %s\n' "$$" "$invocation" "$(date -u +%Y-%m-%dT%H:%M:%SZ)" \
+  >"$out/.lock.stack"
 rm -f "$out/coupler.ipc"
 cp "$case_file" "$out/case.toml"
 alone=${debug_side:-$manual_side}
@@ -279,9 +299,22 @@ note_failure() {
     stop_after_grace
   elif [ "$rc" -gt 128 ] && [ "$status" -le 128 ] && [ -z "${signalled[$n]:-}" ]; then
     failed=$n; status=$rc
+  elif [ "$status" -eq 3 ] && [ "$rc" -ne 3 ] && [ -z "${signalled[$n]:-}" ]; then
+    failed=$n; status=$rc  # exit 3 blames a peer: the peer's own failure is the cause
   fi
 }
-trap 'echo "run_coupled: interrupted, stopping all" >&2; stop_all; exit 130' INT TERM
+# A signal to this script (Ctrl-C, kill, a closed terminal) stops the three and the progress
+# display; a reader that goes away (| head -1) only silences the display.
+on_signal() {
+  echo "run_coupled: $1, stopping all" >&2
+  stop_all
+  [ -z "${tail_pid:-}" ] || kill "$tail_pid" 2>/dev/null
+  exit "$2"
+}
+trap 'on_signal interrupted 130' INT
+trap 'on_signal terminated 143' TERM
+trap 'on_signal "hung up" 129' HUP
+trap 'exec >/dev/null' PIPE
 # After a failure the others stop by themselves (deadlines, Stop): give them the time, then
 # kill what is left and say so.
 stop_after_grace() {
@@ -294,11 +327,12 @@ stop_after_grace() {
     waited=$((waited + 1))
   done
   for n in "${!pid_of[@]}"; do
-    running "${pid_of[$n]}" &&
+    running "${pid_of[$n]}" && hung[$n]=1 &&
       echo "run_coupled: the $n did not stop within ${grace} s of the failure; killing it" >&2
   done
   stop_all
 }
+declare -A hung  # still running after the grace: frozen or hung
 
 t0=$(date +%s%N)
 status=0
@@ -341,7 +375,7 @@ if [ -n "$debug_side" ]; then
   trap ':' INT  # Ctrl-C belongs to the debugger; the others ignore it (background)
   "${dbg[@]}" "${debug_cmd[@]}"
   echo "run_coupled: debugger exited ($?); waiting up to 10 s for the others"
-  trap 'echo "run_coupled: interrupted, stopping all" >&2; stop_all; exit 130' INT TERM
+  trap 'on_signal interrupted 130' INT
   for _ in $(seq 20); do
     [ -n "$(jobs -rp)" ] || break
     sleep 0.5
@@ -358,7 +392,9 @@ if [ -n "$debug_side" ]; then
   done
   pid_of=()
 fi
-tail -n +1 -F "$out/coupler.out" 2>/dev/null &
+# The coupler's progress; --pid: it goes with this script, whatever ends it; 9>&-: it does not
+# hold the stack's lock.
+tail -n +1 -F --pid=$$ "$out/coupler.out" 2>/dev/null 9>&- &
 tail_pid=$!
 
 remaining=${#pid_of[@]}
@@ -385,6 +421,16 @@ while [ $remaining -gt 0 ]; do
 done
 kill $tail_pid 2>/dev/null; wait $tail_pid 2>/dev/null
 wall=$(awk -v a="$t0" -v b="$(date +%s%N)" 'BEGIN{printf "%.1f", (b-a)/1e9}')
+if [ -n "$failed" ] && [ "$status" -eq 3 ] && [ ${#hung[@]} -gt 0 ]; then
+  # The side that exited 3 named a peer dead or hung, and that peer was still running after
+  # the grace: frozen (stopped, deadlocked), the cause; the one that noticed is innocent.
+  for n in "${!hung[@]}"; do culprit=$n; done
+  echo "run_coupled: the $culprit stopped responding: the $failed reported it dead or hung" \
+       "(exit 3) and it was still running ${SPHDEM_STOP_GRACE:-10} s later (killed). Last lines" \
+       "of $out/$failed.out:" >&2
+  tail -n 15 "$out/$failed.out" >&2
+  exit 3
+fi
 if [ -n "$failed" ]; then
   if [ "$status" -gt 128 ]; then
     echo "run_coupled: the $failed was killed by signal $((status - 128)) (exit $status). Last lines of $out/$failed.out:" >&2

@@ -66,12 +66,15 @@ void Participant::receiveInto(void* out, int expectedBody, const char* what, dou
     options_.onWaiting("waiting for the coupler at " + channel_->endpoint() + " (up to " +
                        formatSeconds(timeoutSeconds) + " s, [coupling] connect_timeout)");
   for (;;) {
-    auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
-    if (report && nextReport < deadline)
-      left = std::min(left, std::chrono::duration_cast<std::chrono::milliseconds>(
-                                nextReport - Clock::now()));
+    // Wait until the next report is due, or the deadline, whichever is first; rounded up to
+    // whole ms, so the wait never ends just short of it (it used to, and then reported
+    // "still waiting" in a tight loop through the last millisecond).
+    const bool reportDue = report && nextReport < deadline;
+    const auto until = reportDue ? nextReport : deadline;
+    const auto left = std::chrono::ceil<std::chrono::milliseconds>(until - Clock::now());
     auto r = channel_->receive(std::max(left, std::chrono::milliseconds(0)));
-    if (!r && report && Clock::now() < deadline) {
+    if (!r && Clock::now() < until) continue;  // woke early (a signal): wait the rest
+    if (!r && reportDue) {
       nextReport += reportEvery;
       options_.onWaiting("still waiting for the coupler at " + channel_->endpoint() + ": " +
                          formatSeconds(std::round(secondsSince(waitStart))) + " s of " +

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "CaseParticipant.hpp"
+#include "common/config/RunLock.hpp"
 #include "common/Error.hpp"
 #include "common/checkpoint/StateArchive.hpp"
 #include "common/Progress.hpp"
@@ -85,6 +86,7 @@ RunSummary runCoupled(const SolidCase& c, const config::CaseFile& file,
                       const RunOptions& options) {
   if (options.threads > 0) omp_set_num_threads(options.threads);
   const std::string dir = config::prepareRunDirectory(c.output, c.caseSettings, options.outDir);
+  const config::RunLock lock(dir, "solid");  // one solid per run directory
   Solver solver(c.solid, c.caseSettings.gravity, c.path);
   spdlog::info("solid (coupled): {} particles, {} bonds, stable dt = {:.4g} s", solver.particles().size(),
                solver.bonds().size(), solver.stableTimeStep());

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <memory>
 
+#include "common/config/RunLock.hpp"
 #include "common/Error.hpp"
 #include "common/Progress.hpp"
 #include "common/output/Schedule.hpp"
@@ -32,6 +33,7 @@ void checkFinite(const Solver& s) {
 RunSummary runStandalone(const SolidCase& c, const RunOptions& options) {
   if (options.threads > 0) omp_set_num_threads(options.threads);
   const std::string dir = config::prepareRunDirectory(c.output, c.caseSettings, options.outDir);
+  const config::RunLock lock(dir, "solid");  // one solid per run directory
   {
     std::ofstream copy(dir + "/case.toml");
     std::ifstream src(c.path);

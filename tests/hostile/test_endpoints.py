@@ -127,7 +127,15 @@ class EndpointTest(unittest.TestCase):
                 while not os.path.exists(ipc) and time.monotonic() < deadline:
                     self.assertIsNone(first.process.poll(), first.output())
                     time.sleep(0.05)
+                # The same run directory: refused by its lock (common/config/RunLock), naming
+                # the first coupler.
                 code, out = run("coupler", case, "--out", run_dir, directory=d)
+                assert_clean_exit(self, code, INPUT_ERROR, out)
+                self.assertIn(f"another coupler runs there, pid {first.process.pid}", out)
+                # Another run directory, the same endpoint named in the case: refused at the bind.
+                other = write_case(d, f'connect_timeout = 20.0\nendpoint = "ipc://{ipc}"\n',
+                                   name="same_endpoint.toml")
+                code, out = run("coupler", other, "--out", os.path.join(d, "other"), directory=d)
                 assert_clean_exit(self, code, INPUT_ERROR, out)
                 self.assertIn(f"cannot bind endpoint 'ipc://{ipc}': another coupler is already "
                               "listening there", out)

@@ -68,3 +68,13 @@ add_test(NAME integration.gauges
 set_tests_properties(integration.gauges PROPERTIES
   ENVIRONMENT "SPHDEM_BUILD=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1"
   TIMEOUT 120 LABELS integration)
+
+# Attacks on a run directory and on the launch script (issue 16): two stacks on one --out, a
+# lone program into a live directory, SIGHUP/SIGTERM to the script, a reader that goes away, a
+# frozen coupler.
+add_test(NAME integration.attacks
+         COMMAND /usr/bin/python3 -m unittest -v test_attacks
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(integration.attacks PROPERTIES
+  ENVIRONMENT "SPHDEM_BUILD=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1"
+  TIMEOUT 300 LABELS "integration;faults")

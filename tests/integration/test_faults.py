@@ -64,7 +64,8 @@ def read_pids(out, deadline=60):
     t_end = time.time() + deadline
     while time.time() < t_end:
         if os.path.exists(path):
-            pids = dict(line.strip().split("=") for line in open(path) if "=" in line)
+            with open(path) as f:
+                pids = dict(line.strip().split("=") for line in f if "=" in line)
             if all(pids.get(k) for k in ("coupler", "fluid", "solid")):
                 return {k: int(v) for k, v in pids.items()}
         time.sleep(0.05)

@@ -41,14 +41,19 @@ if MISSING:
 
 def pv(*args, timeout=180):
     """pvbatch ARGS, under xvfb-run without a display. Xvfb sometimes loses the race for a
-    display number to another one starting at the same moment (ParaView then aborts with "bad
-    X server connection"): a random first number, and one more try in that case."""
-    for attempt in range(2):
+    display number to another one starting at the same moment, or is not yet serving when
+    ParaView connects (ParaView then aborts in vtkXOpenGLRenderWindow, with or without "bad X
+    server connection"; seen 1 run in 3 under ctest -j2 on a loaded 2-core machine): a random
+    first number, and up to two more tries in that case only."""
+    for attempt in range(3):
         xvfb = [] if DISPLAY else [XVFB, "-a", "-n", str(random.randrange(100, 30000)), "-s",
                                    "-screen 0 1920x1200x24"]
         r = subprocess.run(xvfb + [PVBATCH, *args], capture_output=True, text=True,
                            timeout=timeout)
-        if DISPLAY or "bad X server connection" not in r.stdout + r.stderr:
+        text = r.stdout + r.stderr
+        x_failed = "bad X server connection" in text or (
+            r.returncode != 0 and "XOpenGLRenderWindow" in text)
+        if DISPLAY or not x_failed:
             break
     return r
 

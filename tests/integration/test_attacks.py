@@ -1,0 +1,143 @@
+#!/usr/bin/python3
+"""Attacks of a careless or hostile user on a run directory and on the launch script (issue 16),
+each through the README's commands on a small gate case:
+
+- two stacks on one --out: the second is refused at once, naming the first one's pid and
+  command; the first goes on, its coupler.ipc and coupling.h5 untouched; a lone fluid_sph or
+  coupler started into that directory is refused the same way;
+- run_coupled.sh sent SIGHUP (a closed terminal) or SIGTERM: the three stop, and nothing it
+  started holds its stdout, so `x=$(run_coupled.sh ...)` returns;
+- run_coupled.sh piped into `head -1`: the run goes on to its end and the script's status is
+  the run's (0), not 141;
+- a frozen coupler (SIGSTOP): the headline names the coupler, not the side that noticed.
+
+Run by ctest with SPHDEM_BUILD set to the build directory."""
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+BUILD = os.environ.get("SPHDEM_BUILD", os.path.join(ROOT, "build"))
+sys.path.insert(0, HERE)
+from test_faults import TIMEOUT, alive, case_text, launch, read_pids, windows_done  # noqa: E402
+sys.path.insert(0, os.path.join(ROOT, "tests", "support"))
+import process_group  # noqa: E402
+
+SCRIPT = os.path.join(ROOT, "scripts", "run_coupled.sh")
+
+
+def wait_until(predicate, seconds, step=0.05):
+    t_end = time.monotonic() + seconds
+    while time.monotonic() < t_end:
+        if predicate():
+            return True
+        time.sleep(step)
+    return predicate()
+
+
+class AttackTest(unittest.TestCase):
+    def setUp(self):
+        self.dir = tempfile.mkdtemp(prefix="sphdem_attacks_")
+        self.long_case = os.path.join(self.dir, "long.toml")
+        with open(self.long_case, "w") as f:
+            f.write(case_text(end_time=0.2))  # far longer than any test here: it is stopped
+        self.short_case = os.path.join(self.dir, "short.toml")
+        with open(self.short_case, "w") as f:
+            f.write(case_text(end_time=0.004))  # 100 windows, about a second
+
+    def tearDown(self):
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+    def running_stack(self, out):
+        """Starts the long case in `out`; returns (process, pids) once windows are done."""
+        return launch(self.long_case, out)
+
+    def wait_going(self, out):
+        self.assertTrue(wait_until(lambda: windows_done(out) >= 10, 60), "the stack did not get going")
+
+    def test_second_stack_on_one_run_directory_is_refused(self):
+        out = os.path.join(self.dir, "shared")
+        with self.running_stack(out) as first:
+            pids = read_pids(out)
+            self.wait_going(out)
+            ipc = os.stat(os.path.join(out, "coupler.ipc"))
+            t0 = time.monotonic()
+            second = process_group.run([SCRIPT, self.long_case, "--out", out, "--build", BUILD],
+                                       timeout=30)
+            took = time.monotonic() - t0
+            self.assertEqual(second.returncode, 2, second.stdout + second.stderr)
+            self.assertLess(took, 10, "the refusal should come before anything starts")
+            self.assertIn("in use by another coupled run", second.stderr)
+            self.assertIn(f"pid {first.pid}", second.stderr)  # the first launcher, by pid
+            self.assertIn("run_coupled.sh", second.stderr)
+            # The programs alone, into the live directory: refused, naming their live twin.
+            for role, cmd in (("fluid", [os.path.join(BUILD, "fluid_sph", "fluid_sph"),
+                                         self.long_case, "--coupled", "--out", out]),
+                              ("coupler", [os.path.join(BUILD, "coupler", "coupler"),
+                                           self.long_case, "--out", out])):
+                r = process_group.run(cmd, timeout=30)
+                self.assertEqual(r.returncode, 2, role + ": " + r.stdout + r.stderr)
+                text = r.stdout + r.stderr
+                self.assertIn(f"another {role} runs there, pid {pids[role]}", text)
+            # The first stack is untouched: same socket, still going.
+            self.assertEqual(os.stat(os.path.join(out, "coupler.ipc")).st_ino, ipc.st_ino)
+            done = windows_done(out)
+            self.assertTrue(wait_until(lambda: windows_done(out) > done + 5, 30),
+                            "the first stack stopped making progress")
+            for k in ("coupler", "fluid", "solid"):
+                self.assertTrue(alive(pids[k]), k)
+
+    def stop_with(self, sig, code):
+        out = os.path.join(self.dir, f"signal{sig}")
+        with self.running_stack(out) as proc:
+            pids = read_pids(out)
+            self.wait_going(out)
+            os.kill(proc.pid, sig)
+            # communicate() returns only when nothing holds the script's stdout and stderr: no
+            # orphaned `tail -F`, no program left behind.
+            stdout, stderr = proc.communicate(timeout=30)
+            self.assertEqual(proc.returncode, code, stderr)
+            for k in ("coupler", "fluid", "solid"):
+                self.assertTrue(wait_until(lambda: not alive(pids[k]), 5), f"{k} still running")
+        return stderr
+
+    def test_sighup_stops_the_stack(self):
+        self.assertIn("hung up, stopping all", self.stop_with(signal.SIGHUP, 129))
+
+    def test_sigterm_leaves_nothing_holding_stdout(self):
+        self.assertIn("terminated, stopping all", self.stop_with(signal.SIGTERM, 143))
+
+    def test_a_reader_that_goes_away_does_not_end_the_run(self):
+        out = os.path.join(self.dir, "piped")
+        cmd = f"set -o pipefail; '{SCRIPT}' '{self.short_case}' --out '{out}' --build '{BUILD}' | head -1"
+        r = process_group.run(["bash", "-c", cmd], timeout=120)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        self.assertEqual(windows_done(out), 100, "the run did not reach its end")
+
+    def test_a_frozen_coupler_is_named(self):
+        out = os.path.join(self.dir, "frozen")
+        env = dict(os.environ, SPHDEM_STOP_GRACE="2")
+        with launch(self.long_case, out, env=env) as proc:
+            pids = read_pids(out)
+            self.wait_going(out)
+            os.kill(pids["coupler"], signal.SIGSTOP)
+            try:
+                stdout, stderr = proc.communicate(timeout=TIMEOUT + 30)
+            finally:
+                try:
+                    os.kill(pids["coupler"], signal.SIGCONT)
+                except ProcessLookupError:
+                    pass
+        self.assertEqual(proc.returncode, 3, stderr)
+        self.assertIn("the coupler stopped responding", stderr)
+        self.assertRegex(stderr, r"the (fluid|solid) reported it dead or hung")
+
+
+if __name__ == "__main__":
+    unittest.main()
