@@ -4,7 +4,8 @@ add_library(sphdem_participant
   participant/InterfaceData.cpp
   participant/InterfaceWire.cpp
   participant/Messages.cpp
-  participant/Participant.cpp)
+  participant/Participant.cpp
+  participant/Resume.cpp)
 # Installed, its headers sit in include/sphdem_coupling (cmake/Install.cmake).
 target_include_directories(sphdem_participant PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/participant>

@@ -129,14 +129,13 @@ int main(int argc, char** argv) {
     file.parse("output", outputSchema, false);
     if (timeoutOverride > 0) coupling.timeout = timeoutOverride;
     if (connectTimeoutOverride > 0) coupling.connectTimeout = connectTimeoutOverride;
+    config::validate(coupling, caseSettings.endTime, casePath);
     if (replayPath.empty() != replayFor.empty())
       throw UserError("coupler: --replay RECORD.h5 and --for solid|fluid go together");
     if (check) {
       const std::string dir = config::checkRunDirectory(output, caseSettings, outDir);
       const std::string endpoint = config::resolveEndpoint(coupling, dir);
       config::checkEndpointSyntax(endpoint, casePath + ": [coupling] endpoint");
-      if (!(coupling.heartbeatInterval < coupling.timeout))
-        throw ConfigError(casePath + ": [coupling] heartbeat_interval must be less than timeout");
       const double windows = config::stepsTo(caseSettings.endTime, coupling.window);
       std::printf("coupler: %s is valid: %.0f windows of %g s (scheme %s) to %g s, endpoint %s, "
                   "run directory %s, timeout %g s\ncheck: program=coupler windows=%.0f\n",
@@ -160,10 +159,6 @@ int main(int argc, char** argv) {
     o.timeoutSeconds = coupling.timeout;
     o.heartbeatSeconds = coupling.heartbeatInterval;
     o.connectTimeoutSeconds = coupling.connectTimeout;
-    if (!(coupling.heartbeatInterval < coupling.timeout))
-      throw ConfigError(casePath + ": [coupling] heartbeat_interval = " +
-                        std::to_string(coupling.heartbeatInterval) + " must be less than timeout = " +
-                        std::to_string(coupling.timeout) + ", or a live peer would be taken for dead");
     if (!replayPath.empty()) {
       coupling::ReplayOptions r;
       r.endpoint = o.endpoint;

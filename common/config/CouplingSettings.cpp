@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
+
+#include "common/Error.hpp"
 
 namespace sphdem::config {
 
@@ -73,6 +76,11 @@ void declare(Schema& s, CouplingSettings& c) {
       "A peer silent for this long (no data, no heartbeat) is reported dead and the run stops");
   s.real("heartbeat_interval", c.heartbeatInterval).unit("s").positive().doc(
       "Interval of the heartbeats each side sends while it computes or waits (< timeout)");
+  s.real("compute_timeout", c.computeTimeout).unit("s").positive().doc(
+      "Longest a participant may spend in one piece of its own work between calls to the "
+      "coupling library (one step, a frame write, its setup after the handshake) and still be "
+      "heartbeated for by the library's thread; past it the side falls silent and is reported "
+      "hung within timeout");
   s.real("connect_timeout", c.connectTimeout).unit("s").positive().doc(
       "Deadline for both participants to connect and say Hello at start-up");
   s.real("checkpoint_interval", c.checkpointInterval).unit("s").min(0).doc(
@@ -92,6 +100,39 @@ void declare(Schema& s, CouplingSettings& c) {
       .doc("Implicit schemes: convergence limits and the iteration limit");
   s.table<AccelerationKeys>("acceleration", c.acceleration, declareAcceleration)
       .doc("Implicit schemes: the acceleration of the iterations (computed in the coupler)");
+}
+
+void validate(const CouplingSettings& c, double endTime, const std::string& file) {
+  auto fail = [&](const std::string& what) {
+    throw ConfigError(file + ": [coupling] " + what);
+  };
+  auto num = [](double v) {
+    std::ostringstream o;
+    o.precision(6);
+    o << v;
+    return o.str();
+  };
+  if (!(c.heartbeatInterval < c.timeout))
+    fail("heartbeat_interval = " + num(c.heartbeatInterval) + " s must be less than timeout = " +
+         num(c.timeout) + " s, or a live peer would be taken for dead between two heartbeats");
+  if (c.timeout > kMaxDeadlineSeconds)
+    fail("timeout = " + num(c.timeout) + " s is more than the " + num(kMaxDeadlineSeconds) +
+         " s (116 days) the protocol allows; a dead peer would never be noticed");
+  if (c.computeTimeout > kMaxDeadlineSeconds)
+    fail("compute_timeout = " + num(c.computeTimeout) + " s is more than the " +
+         num(kMaxDeadlineSeconds) + " s allowed; a hung side would never be noticed");
+  if (c.connectTimeout > kMaxDeadlineSeconds)
+    fail("connect_timeout = " + num(c.connectTimeout) + " s is more than the " +
+         num(kMaxDeadlineSeconds) + " s the protocol allows");
+  if (endTime > 0 && c.window > endTime * (1 + 1e-12))
+    fail("window = " + num(c.window) + " s is longer than the whole run ([case] end_time = " +
+         num(endTime) + " s): the sides would exchange once and run past the end; give a "
+         "window of at most end_time (usually near the fluid's time step)");
+  if (endTime > 0 && endTime / c.window > kMaxWindows)
+    fail("window = " + num(c.window) + " s makes " + num(endTime / c.window) +
+         " windows to end_time = " + num(endTime) + " s, more than the " + num(kMaxWindows) +
+         " allowed (at the ~50 us an exchange costs, over 14 hours of exchanging alone); give a "
+         "longer window or a shorter run");
 }
 
 std::string resolveEndpoint(const CouplingSettings& c, const std::string& runDirectory) {

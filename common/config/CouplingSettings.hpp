@@ -38,6 +38,7 @@ struct CouplingSettings {
   double timeout = 4.0;              // s, a peer silent this long is dead (all stop within 5 s)
   double heartbeatInterval = 0.5;    // s, "alive" messages while computing or waiting
   double connectTimeout = 60.0;      // s, deadline of the handshake (start-up)
+  double computeTimeout = 600.0;     // s, longest a side may compute between two library calls
   bool recordMessages = false;       // keep every message for replay
   double checkpointInterval = 0;     // s of simulated time between checkpoints; 0 = none
   std::string fluidProgram = "fluid_sph";  // what the launch script starts as the fluid
@@ -51,6 +52,15 @@ const std::vector<std::string>& couplingSchemes();
 bool isImplicit(const CouplingSettings& c);
 
 void declare(Schema& s, CouplingSettings& c);
+
+/// What the declared bounds cannot check, the same on every side (the coupler and each
+/// participant refuse the same case): heartbeat_interval < timeout; timeout and connect_timeout
+/// at most kMaxDeadlineSeconds (what the protocol's Welcome allows); a window no longer than
+/// the run (end_time); at most kMaxWindows windows. Throws ConfigError naming `file`, the key
+/// and what is allowed.
+void validate(const CouplingSettings& c, double endTime, const std::string& file);
+inline constexpr double kMaxDeadlineSeconds = 1e7;  // = coupling::kMaxTimeoutSeconds
+inline constexpr double kMaxWindows = 1e9;
 
 /// The ZeroMQ endpoint: "ipc" becomes ipc://<runDirectory>/coupler.ipc.
 std::string resolveEndpoint(const CouplingSettings& c, const std::string& runDirectory);

@@ -8,6 +8,7 @@
 
 #include "Messages.hpp"
 #include "Protocol.hpp"
+#include "Resume.hpp"
 
 namespace sphdem::coupling {
 namespace {
@@ -38,7 +39,10 @@ std::chrono::milliseconds millis(double seconds) {
 HubLink::HubLink(std::unique_ptr<Channel> channel, const ParticipantTable& participants,
                  double timeoutSeconds, double heartbeatSeconds)
     : channel_(std::move(channel)), participants_(participants),
-      timeoutSeconds_(timeoutSeconds), heartbeatSeconds_(heartbeatSeconds) {}
+      timeoutSeconds_(timeoutSeconds), heartbeatSeconds_(heartbeatSeconds) {
+  watchForResume();
+  resumesSeen_ = resumeCount();
+}
 
 HubLink::~HubLink() = default;
 
@@ -82,6 +86,10 @@ std::vector<Received> HubLink::receive(const std::vector<Expected>& expected) {
         late = i;
     }
     const Role waitFor = expected[late].from;
+    if (resumeCount() != resumesSeen_) {  // this process was stopped and continued: the sides'
+      resumesSeen_ = resumeCount();       // silence meanwhile proves nothing; clocks restart
+      deadline.fill(Clock::now() + timeout);
+    }
     auto until = std::chrono::duration_cast<std::chrono::milliseconds>(deadline[slot(waitFor)] -
                                                                        Clock::now());
     if (until.count() <= 0)

@@ -78,6 +78,7 @@ class HubLink {
   const ParticipantTable& participants_;
   double timeoutSeconds_, heartbeatSeconds_;
   std::array<bool, 2> departed_{};  // said Goodbye (fluid, solid): gone, not heartbeated
+  std::uint64_t resumesSeen_ = 0;   // SIGCONTs seen (Resume.hpp): deadlines restart after one
   double waitedSeconds_ = 0;
 };
 

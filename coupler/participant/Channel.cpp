@@ -381,11 +381,21 @@ bool Channel::sendFrame(zmq::message_t& frame, const std::string& body, const st
   try {
     const auto flags = dontWait ? zmq::send_flags::dontwait : zmq::send_flags::none;
     // With dontWait, a full queue (the peer is alive but not reading yet) sends nothing and
-    // returns false; a peer that is gone throws (EHOSTUNREACH, router_mandatory).
+    // returns false; a peer that is gone throws (EHOSTUNREACH, router_mandatory). A signal
+    // (SIGCONT after a suspension, Resume.hpp) interrupts a blocking send: it is sent again.
+    auto sendPart = [&](auto&& part, zmq::send_flags f) {
+      for (;;) {
+        try {
+          return socket_->send(part, f).has_value();
+        } catch (const zmq::error_t& e) {
+          if (e.num() != EINTR) throw;
+        }
+      }
+    };
     if (kind_ == Kind::Router) {
-      if (!socket_->send(zmq::buffer(to), zmq::send_flags::sndmore | flags)) return false;
+      if (!sendPart(zmq::buffer(to), zmq::send_flags::sndmore | flags)) return false;
     }
-    if (!socket_->send(frame, flags)) return false;
+    if (!sendPart(frame, flags)) return false;
   } catch (const zmq::error_t& err) {
     throw PeerError("cannot send " + body + (to.empty() ? "" : " to the " + to) + ": " +
                     err.what() + (kind_ == Kind::Router ? " (is it still connected?)" : ""));
@@ -404,26 +414,40 @@ std::optional<Received> Channel::receive(std::chrono::milliseconds timeout) {
   // One blocking recv under a receive timeout: zmq_poll followed by recv looked at the
   // socket's command mailbox three or four times, each a poll and a getpid system call
   // (strace, elastic gate: 12 of each per window in the coupler).
-  const int ms = static_cast<int>(std::clamp<long long>(timeout.count(), 0, 1LL << 30));
-  if (ms != receiveTimeoutMs_) {
-    socket_->set(zmq::sockopt::rcvtimeo, ms);
-    receiveTimeoutMs_ = ms;
-  }
+  // A signal (SIGCONT after a suspension, Resume.hpp) interrupts the wait (EINTR): it goes on
+  // for what is left of the timeout, so a caller sees a message or a timeout, as before.
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  auto recvPart = [&](zmq::message_t& m) {
+    for (;;) {
+      const auto left = std::chrono::ceil<std::chrono::milliseconds>(
+          end - std::chrono::steady_clock::now());
+      const int ms = static_cast<int>(std::clamp<long long>(left.count(), 0, 1LL << 30));
+      if (ms != receiveTimeoutMs_) {
+        socket_->set(zmq::sockopt::rcvtimeo, ms);
+        receiveTimeoutMs_ = ms;
+      }
+      try {
+        return socket_->recv(m, zmq::recv_flags::none).has_value();
+      } catch (const zmq::error_t& e) {
+        if (e.num() != EINTR) throw;
+      }
+    }
+  };
   Received r;
   auto frame = std::make_shared<zmq::message_t>();
   if (kind_ == Kind::Router) {
     zmq::message_t id;
-    if (!socket_->recv(id, zmq::recv_flags::none)) return std::nullopt;  // timed out
+    if (!recvPart(id)) return std::nullopt;  // timed out
     r.from = id.to_string();
-    (void)socket_->recv(*frame, zmq::recv_flags::none);  // the rest of a message is there
-  } else if (!socket_->recv(*frame, zmq::recv_flags::none)) {
+    (void)recvPart(*frame);  // the rest of a message is there
+  } else if (!recvPart(*frame)) {
     return std::nullopt;
   }
   // Drain every remaining frame: exactly one payload frame is allowed.
   bool extra = false;
   while (socket_->get(zmq::sockopt::rcvmore)) {
     zmq::message_t more;
-    (void)socket_->recv(more, zmq::recv_flags::none);
+    (void)recvPart(more);
     extra = true;
   }
   std::string who = kind_ == Kind::Dealer ? "the coupler" : "the " + printableId(r.from);

@@ -133,6 +133,10 @@ void validate(const WindowSchedule& w, const std::string& from) {
   if (w.heartbeatSeconds < 0 || w.heartbeatSeconds > kMaxTimeoutSeconds)
     throw CouplingError(msg + "'heartbeat_interval_s' is " + number(w.heartbeatSeconds) +
                         "; it must be in [0, " + number(kMaxTimeoutSeconds) + "] s");
+  if (w.timeoutSeconds > 0 && w.heartbeatSeconds >= w.timeoutSeconds)
+    throw CouplingError(msg + "'heartbeat_interval_s' " + number(w.heartbeatSeconds) +
+                        " is not below 'timeout_s' " + number(w.timeoutSeconds) +
+                        ": this side would be taken for dead between two heartbeats");
 }
 
 // The checked copies are also compiled for AVX2, picked at run time (GCC/Clang target_clones,

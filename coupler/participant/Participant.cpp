@@ -8,6 +8,7 @@
 
 #include "Channel.hpp"
 #include "Messages.hpp"
+#include "Resume.hpp"
 
 namespace sphdem::coupling {
 namespace {
@@ -40,7 +41,7 @@ const char* phaseName(int p) {
 }  // namespace
 
 Participant::Participant(ParticipantOptions options) : options_(std::move(options)) {}
-Participant::~Participant() = default;
+Participant::~Participant() { stopHeartbeats(); }
 
 void Participant::expectPhase(Phase p, const char* call) const {
   if (phase_ != p)
@@ -73,6 +74,11 @@ void Participant::receiveInto(void* out, int expectedBody, const char* what, dou
     const auto until = reportDue ? nextReport : deadline;
     const auto left = std::chrono::ceil<std::chrono::milliseconds>(until - Clock::now());
     auto r = channel_->receive(std::max(left, std::chrono::milliseconds(0)));
+    if (!r && resumedSinceLastLook()) {  // this process was stopped: its clock starts again
+      deadline = Clock::now() + timeout;
+      if (report) nextReport = Clock::now() + reportEvery;
+      continue;
+    }
     if (!r && Clock::now() < until) continue;  // woke early (a signal): wait the rest
     if (!r && reportDue) {
       nextReport += reportEvery;
@@ -130,6 +136,8 @@ void Participant::noteExchange() {
 
 void Participant::initialize() {
   expectPhase(Phase::Created, "initialize()");
+  watchForResume();
+  resumesSeen_ = resumeCount();
   channel_ = std::make_unique<Channel>(Channel::Kind::Dealer, options_.endpoint,
                                        roleName(options_.role));
   lastMark_ = threadCpuSeconds();
@@ -184,6 +192,69 @@ void Participant::initialize() {
   elapsedInWindow_ = 0;
   phase_ = Phase::WindowStart;
   noteExchange();
+  heartbeatTime_.store(time(), std::memory_order_relaxed);
+  startHeartbeats();
+}
+
+namespace {
+std::int64_t steadyNanoseconds() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+      .count();
+}
+}  // namespace
+
+Participant::LibraryCall Participant::enterLibrary() {
+  return LibraryCall{std::unique_lock<std::recursive_mutex>(channelMutex_), leftLibrary_};
+}
+
+Participant::LibraryCall::~LibraryCall() {
+  if (lock.owns_lock()) left.store(steadyNanoseconds(), std::memory_order_relaxed);
+}
+
+bool Participant::resumedSinceLastLook() {
+  const std::uint64_t now = resumeCount();
+  if (now == resumesSeen_) return false;
+  resumesSeen_ = now;
+  return true;
+}
+
+void Participant::startHeartbeats() {
+  if (!options_.heartbeatThread || !(heartbeatSeconds_ > 0) || heartbeat_.joinable()) return;
+  leftLibrary_.store(steadyNanoseconds(), std::memory_order_relaxed);
+  heartbeatStop_ = false;
+  heartbeat_ = std::thread([this] { heartbeatLoop(); });
+}
+
+void Participant::stopHeartbeats() noexcept {
+  if (!heartbeat_.joinable()) return;
+  {
+    const std::lock_guard<std::mutex> lock(heartbeatMutex_);
+    heartbeatStop_ = true;
+  }
+  heartbeatWake_.notify_all();
+  heartbeat_.join();
+}
+
+// Wakes twice per heartbeat interval, so no gap exceeds 1.5 intervals (the coupler's timeout
+// is larger than the interval: CouplingSettings). Sends nothing while the solver is in the
+// library (it is talking to the coupler then), nothing if the solver sent lately, and nothing
+// once the solver has been away longer than computeTimeoutSeconds (hung: let it be noticed).
+void Participant::heartbeatLoop() {
+  const auto half = std::chrono::duration<double>(0.5 * heartbeatSeconds_);
+  const auto away = static_cast<std::int64_t>(options_.computeTimeoutSeconds * 1e9);
+  std::unique_lock<std::mutex> lock(heartbeatMutex_);
+  while (!heartbeatWake_.wait_for(lock, half, [this] { return heartbeatStop_; })) {
+    std::unique_lock<std::recursive_mutex> channel(channelMutex_, std::try_to_lock);
+    if (!channel.owns_lock() || channel_->secondsSinceSend() < heartbeatSeconds_) continue;
+    if (steadyNanoseconds() - leftLibrary_.load(std::memory_order_relaxed) > away) continue;
+    v1::Envelope hb;
+    hb.mutable_heartbeat()->set_time(heartbeatTime_.load(std::memory_order_relaxed));
+    try {
+      channel_->send(hb, {}, /*dontWait=*/true);  // a full queue: the next one
+    } catch (...) {
+      // The connection is gone; the solver's next call finds out and says so.
+    }
+  }
 }
 
 bool Participant::isCouplingOngoing() const {
@@ -202,6 +273,7 @@ bool Participant::isWindowStart() const { return phase_ == Phase::WindowStart; }
 bool Participant::isWindowComplete() const { return phase_ == Phase::WindowComplete; }
 
 void Participant::writeState(const InterfaceState& state) {
+  const LibraryCall call = enterLibrary();  // the channel is the solver's
   if (options_.role != Role::Solid)
     throw CouplingError("Participant '" + options_.name + "': writeState() is the solid's call");
   // An implicit scheme's window end: the state at t_n+1, then the coupler's verdict.
@@ -242,6 +314,7 @@ InterfaceForces Participant::readForces() {
 }
 
 void Participant::readForces(InterfaceForces& into) {
+  const LibraryCall call = enterLibrary();  // the channel is the solver's
   if (options_.role != Role::Solid)
     throw CouplingError("Participant '" + options_.name + "': readForces() is the solid's call");
   expectPhase(Phase::AwaitForces, "readForces()");
@@ -263,6 +336,7 @@ InterfaceState Participant::readState() {
 }
 
 void Participant::readState(InterfaceState& into) {
+  const LibraryCall call = enterLibrary();  // the channel is the solver's
   if (options_.role != Role::Fluid)
     throw CouplingError("Participant '" + options_.name + "': readState() is the fluid's call");
   expectPhase(Phase::WindowStart, "readState()");
@@ -279,6 +353,7 @@ void Participant::readState(InterfaceState& into) {
 }
 
 void Participant::writeForces(const InterfaceForces& forces) {
+  const LibraryCall call = enterLibrary();  // the channel is the solver's
   if (options_.role != Role::Fluid)
     throw CouplingError("Participant '" + options_.name + "': writeForces() is the fluid's call");
   expectPhase(Phase::WindowComplete, "writeForces()");
@@ -351,13 +426,16 @@ bool Participant::isStateFinal() const {
 }
 
 void Participant::advance(double dt) {
+  const LibraryCall call = enterLibrary();  // the channel is the solver's
   expectPhase(Phase::Stepping, "advance()");
   if (!(dt > 0) || dt > maxTimeStepSize() * (1 + 1e-12) + 1e-300)
     throw CouplingError("Participant '" + options_.name + "': advance(" + std::to_string(dt) +
                         ") outside (0, maxTimeStepSize() = " + std::to_string(maxTimeStepSize()) +
                         "]");
   elapsedInWindow_ += dt;
-  // Slow is not dead: while the solver computes, tell the coupler we are alive.
+  heartbeatTime_.store(time(), std::memory_order_relaxed);
+  // Slow is not dead: while the solver computes, tell the coupler we are alive (the heartbeat
+  // thread does too, between calls; this covers a solver that calls in often).
   if (heartbeatSeconds_ > 0 && channel_->secondsSinceSend() > heartbeatSeconds_) {
     v1::Envelope hb;
     hb.mutable_heartbeat()->set_time(time());
@@ -381,6 +459,7 @@ void Participant::advance(double dt) {
                             " from the coupler inside window " + std::to_string(window_) +
                             " (only Heartbeat or Stop may come while a side computes)");
     }
+    if (resumedSinceLastLook()) lastHeard_ = Clock::now();  // stopped and continued
     if (secondsSince(lastHeard_) > options_.timeoutSeconds)
       throw PeerError("Participant '" + options_.name + "': nothing from the coupler at " +
                       channel_->endpoint() + " for " + formatSeconds(options_.timeoutSeconds) +
@@ -431,6 +510,7 @@ std::string Participant::checkpointPath() const {
 }
 
 void Participant::checkpointWritten() {
+  const LibraryCall call = enterLibrary();  // the channel is the solver's
   if (!isCheckpointDue())
     throw CouplingError("Participant '" + options_.name +
                         "': checkpointWritten() called when no checkpoint is due (window " +
@@ -453,6 +533,7 @@ void Participant::expectNoCheckpointDue(const char* call) const {
 
 void Participant::finalize() {
   if (!channel_) return;
+  stopHeartbeats();
   if (phase_ != Phase::Done) {
     reportError("finalize() before the last window (at window " + std::to_string(window_) + ")");
     phase_ = Phase::Done;
@@ -468,6 +549,7 @@ void Participant::finalize() {
 
 void Participant::reportError(const std::string& reason) noexcept {
   if (!channel_) return;
+  stopHeartbeats();
   try {
     v1::Envelope e;
     e.mutable_error()->set_participant(options_.name);

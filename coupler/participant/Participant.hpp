@@ -58,10 +58,14 @@
 // Output (frames, time series) only where isStateFinal(): a state of a window that may still
 // be redone is not written. The same loops run every scheme: in an explicit scheme the
 // checkpoint calls are false, isWindowComplete() is the fluid's only, isStateFinal() true.
+#include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "InterfaceData.hpp"
@@ -94,6 +98,14 @@ struct ParticipantOptions {
   /// with `noWindowIterationsReason` (why not) in its message.
   bool supportsWindowIterations = false;
   std::string noWindowIterationsReason;
+  /// Heartbeats from a thread of the library while the solver is outside it (a long step, a
+  /// frame, setup after the Welcome); false: only from advance(), for a host that wants no
+  /// threads (or a test that plays a frozen process).
+  bool heartbeatThread = true;
+  /// The longest the solver may stay outside the library (one step, one frame write) and still
+  /// be heartbeated for: past it the thread falls silent and the coupler takes the side for
+  /// hung within its timeout, so a solver stuck in a loop does not hold the run for ever.
+  double computeTimeoutSeconds = 600;
 };
 
 /// Compute and wait time, as measured by the participant.
@@ -201,8 +213,36 @@ class Participant {
   void expectNoCheckpointDue(const char* call) const;
   std::string checkpointFile(std::uint64_t window) const;
 
+  /// The heartbeat thread: from the Welcome to finalize(), while the solver is not inside a
+  /// call of this library (it computes, writes a frame, sets up), one Heartbeat every
+  /// heartbeat interval, so a step, a frame or a last window longer than the coupler's
+  /// timeout is not taken for a death. The channel is the solver thread's whenever it is in
+  /// the library (channelMutex_); the thread only takes it when it is free.
+  void startHeartbeats();
+  void stopHeartbeats() noexcept;
+  void heartbeatLoop();
+  /// A SIGCONT since the last look (this process was stopped and continued): the coupler's
+  /// silence while it was stopped proves nothing, so the clocks on it start again.
+  bool resumedSinceLastLook();
+
   ParticipantOptions options_;
   std::unique_ptr<Channel> channel_;
+  std::recursive_mutex channelMutex_;
+  std::thread heartbeat_;
+  std::mutex heartbeatMutex_;
+  std::condition_variable heartbeatWake_;
+  bool heartbeatStop_ = false;
+  std::atomic<double> heartbeatTime_{0.0};  // time() for the thread's Heartbeat
+  /// Steady-clock nanoseconds at which the solver last left a call of the library.
+  std::atomic<std::int64_t> leftLibrary_{0};
+  /// The channel held for one call of the solver's; on leaving, the time is noted.
+  struct LibraryCall {
+    std::unique_lock<std::recursive_mutex> lock;
+    std::atomic<std::int64_t>& left;
+    ~LibraryCall();
+  };
+  LibraryCall enterLibrary();
+  std::uint64_t resumesSeen_ = 0;
   Phase phase_ = Phase::Created;
   double windowSize_ = 0, startTime_ = 0, endTime_ = 0;
   std::uint64_t windows_ = 0, window_ = 0;

@@ -20,6 +20,36 @@ def coupled_args(program):
     return [] if program == "coupler" else ["--coupled"]
 
 
+class DeadlineRuleTest(unittest.TestCase):
+    """The [coupling] deadline rules, refused the same way by every side before anything
+    connects: a window longer than the run (the fluid used to run to 4944 %), timeout = 1e300
+    (the participants refused it but the coupler then called them dead), heartbeat_interval
+    not below timeout, a window count no run can reach."""
+
+    CASES = (
+        ("window = 1.0\n", ["window = 1 s is longer than the whole run", "end_time = 0.004 s"]),
+        ("window = 4.0e-5\ntimeout = 1e300\n", ["timeout = 1e+300 s", "1e+07 s"]),
+        ("window = 4.0e-5\ntimeout = 1.0\nheartbeat_interval = 1.0\n",
+         ["heartbeat_interval = 1 s must be less than timeout = 1 s"]),
+        ("window = 1e-15\n", ["windows to end_time", "more than the 1e+09 allowed"]),
+    )
+
+    def test_every_side_refuses_the_same_deadline_mistakes(self):
+        with TempDir() as d:
+            for coupling, parts in self.CASES:
+                case = write_case(d, coupling)
+                for program in ALL:
+                    with self.subTest(coupling=coupling.strip(), program=program):
+                        t0 = time.monotonic()
+                        code, out = run(program, case, *coupled_args(program), "--out",
+                                        os.path.join(d, "run"), directory=d, timeout=20)
+                        assert_clean_exit(self, code, INPUT_ERROR, out)
+                        self.assertLess(time.monotonic() - t0, 5, "refused before connecting")
+                        self.assertIn("[coupling]", out)
+                        for part in parts:
+                            self.assertIn(part, out)
+
+
 class EndpointTest(unittest.TestCase):
     def test_coupler_on_a_tcp_port_in_use(self):
         with TempDir() as d, socket.socket() as busy:

@@ -9,7 +9,10 @@ each through the README's commands on a small gate case:
   started holds its stdout, so `x=$(run_coupled.sh ...)` returns;
 - run_coupled.sh piped into `head -1`: the run goes on to its end and the script's status is
   the run's (0), not 141;
-- a frozen coupler (SIGSTOP): the headline names the coupler, not the side that noticed.
+- the whole stack suspended (SIGSTOP of its group) for three deadlines and continued: it
+  finishes, none taking the others' silence while stopped for death;
+- a frozen coupler (SIGSTOP of it alone): the headline names the coupler, not the side that
+  noticed.
 
 Run by ctest with SPHDEM_BUILD set to the build directory."""
 import os
@@ -119,6 +122,23 @@ class AttackTest(unittest.TestCase):
         r = process_group.run(["bash", "-c", cmd], timeout=120)
         self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
         self.assertEqual(windows_done(out), 100, "the run did not reach its end")
+
+    def test_a_suspended_and_resumed_stack_finishes(self):
+        # Ctrl-Z then fg, or SIGSTOP of the group: all three stop together for 3 deadlines and
+        # continue. Each used to take the others' silence for death within 0.3 s of resuming.
+        case = os.path.join(self.dir, "medium.toml")
+        with open(case, "w") as f:
+            f.write(case_text(end_time=0.02))  # 500 windows, a few seconds
+        out = os.path.join(self.dir, "suspended")
+        with launch(case, out) as proc:
+            read_pids(out)
+            self.wait_going(out)
+            os.killpg(proc.pid, signal.SIGSTOP)
+            time.sleep(3 * TIMEOUT)
+            os.killpg(proc.pid, signal.SIGCONT)
+            stdout, stderr = proc.communicate(timeout=120)
+        self.assertEqual(proc.returncode, 0, stdout + stderr)
+        self.assertEqual(windows_done(out), 500)
 
     def test_a_frozen_coupler_is_named(self):
         out = os.path.join(self.dir, "frozen")

@@ -277,9 +277,14 @@ TEST_F(CouplerFixture, RefusesForcesWithOtherIdsAndStopsTheSolid) {
 }
 
 TEST_F(CouplerFixture, SilentSolidIsNamedAfterTheDeadline) {
-  auto hub = startCoupler(couplerOptions(3, 0.5));
-  // The solid connects and then never sends its state.
-  Participant solid(participantOptions(Role::Solid));
+  auto o = couplerOptions(3, 0.5);
+  o.heartbeatSeconds = 0.1;  // below the timeout, as every side requires
+  auto hub = startCoupler(o);
+  // The solid connects and then never sends its state, nor a heartbeat: a frozen process (no
+  // heartbeat thread; AHungSolverIsNoticedAfterComputeTimeout has the thread).
+  auto so = participantOptions(Role::Solid);
+  so.heartbeatThread = false;
+  Participant solid(so);
   Participant fluid(participantOptions(Role::Fluid));
   auto fs = std::async(std::launch::async, [&] { solid.initialize(); });
   fluid.initialize();
@@ -333,6 +338,82 @@ TEST_F(CouplerFixture, HeartbeatsKeepASlowSideAlive) {
   EXPECT_EQ(errorOf(solid), "");
   EXPECT_EQ(errorOf(hub), "");
   EXPECT_EQ(rx.size(), 6u);
+}
+
+}  // namespace sphdem::coupling::testing
+
+namespace sphdem::coupling::testing {
+
+// Slow outside the library is not dead either: a fluid that, after the Welcome, spends 1.5 s
+// (twice the 0.8 s deadline) before its first readState (a large case's first frame), 1.5 s
+// inside one step of the first window without calling advance() (one long step), and 1.5 s
+// after the last window before finalize() (the final frame) finishes: the library's heartbeat
+// thread speaks for it while the solver is away. Before the thread existed, each of the three
+// ended the run ("no InterfaceForces from the fluid ... dead or hung").
+TEST_F(CouplerFixture, HeartbeatThreadCoversSetupLongStepsAndTheLastWindow) {
+  auto o = couplerOptions(2, 0.8);
+  o.heartbeatSeconds = 0.1;
+  auto hub = startCoupler(o);
+  std::vector<double> rx;
+  auto solid = std::async(std::launch::async,
+                          [&] { runSolid(participantOptions(Role::Solid), &rx); });
+  const auto away = std::chrono::milliseconds(1500);
+  Participant fluid(participantOptions(Role::Fluid));
+  fluid.initialize();
+  std::this_thread::sleep_for(away);  // setup, first frame
+  while (fluid.isCouplingOngoing()) {
+    InterfaceState s = fluid.readState();
+    if (s.window == 0) std::this_thread::sleep_for(away);  // one long step
+    while (!fluid.isWindowComplete())
+      fluid.advance(std::min(fluid.maxTimeStepSize(), fluid.windowSize() / 4));
+    InterfaceForces f;
+    f.ids = s.ids;
+    f.fx.assign(s.size(), 0.0);
+    f.fy.assign(s.size(), 0.0);
+    fluid.writeForces(f);
+  }
+  std::this_thread::sleep_for(away);  // the last frame, before Goodbye
+  fluid.finalize();
+  EXPECT_EQ(errorOf(solid), "");
+  EXPECT_EQ(errorOf(hub), "");
+  EXPECT_EQ(rx.size(), 6u);
+}
+
+}  // namespace sphdem::coupling::testing
+
+namespace sphdem::coupling::testing {
+
+// ... but hung is dead: a fluid that stays away from the library for 3 s with compute_timeout
+// 0.6 s is heartbeated for 0.6 s, then falls silent, and the coupler names it within its
+// 0.5 s deadline (after 0.6 + 0.5 s plus scheduling; well before the 3 s are over).
+TEST_F(CouplerFixture, AHungSolverIsNoticedAfterComputeTimeout) {
+  auto o = couplerOptions(2, 0.5);
+  o.heartbeatSeconds = 0.05;
+  auto hub = startCoupler(o);
+  std::vector<double> rx;
+  auto solid = std::async(std::launch::async, [&] {
+    try {
+      runSolid(participantOptions(Role::Solid), &rx);
+    } catch (const std::exception&) {
+    }
+  });
+  auto fo = participantOptions(Role::Fluid);
+  fo.computeTimeoutSeconds = 0.6;
+  Participant fluid(fo);
+  fluid.initialize();
+  InterfaceState s = fluid.readState();
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string hubError;
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(3) &&
+         hub.wait_for(std::chrono::milliseconds(10)) != std::future_status::ready) {
+  }
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  hubError = errorOf(hub);
+  EXPECT_NE(hubError.find("from the fluid (test_fluid) and no heartbeat within 0.5 s"),
+            std::string::npos) << hubError;
+  EXPECT_GT(waited, 0.9);  // heartbeated for compute_timeout (0.6 s), then the 0.5 s deadline
+  EXPECT_LT(waited, 2.5);
+  solid.get();
 }
 
 }  // namespace sphdem::coupling::testing

@@ -133,6 +133,8 @@ void implicitFluid(const ParticipantOptions& o, EventLog& log, const FluidBehavi
                    std::atomic<bool>* release = nullptr) {
   ParticipantOptions opts = o;
   opts.supportsWindowIterations = true;
+  // A fluid that dies plays a frozen process: no heartbeat thread speaking for it.
+  if (b.dieAtWindow >= 0) opts.heartbeatThread = false;
   Participant p(opts);
   p.initialize();
   InterfaceState s;
