@@ -7,10 +7,6 @@
 
 namespace sphdem::fluid {
 
-// README, Benchmarks: the dam break at 20 k-1.3 M particles, one thread, 2-core AMD EPYC VM.
-constexpr double kParticleStepsPerSecond = 5.5e6;
-constexpr double kBytesPerParticle = 500;
-
 std::string checkCase(const std::string& path, const RunOptions& options, bool coupled) {
   FluidCase fc = loadFluidCase(path);
   if (options.endTime >= 0) fc.caseSettings.endTime = options.endTime;

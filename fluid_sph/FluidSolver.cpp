@@ -4,12 +4,15 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <type_traits>
 
 #include <omp.h>
 
 #include "common/Error.hpp"
+#include "common/config/CaseCheck.hpp"
+#include "fluid_sph/CaseCheck.hpp"
 
 // SPHDEM_FLUID_CLONES (CMake option, on by default on x86-64): the neighbour loops are also
 // compiled for AVX2 and picked at run time (the default build stays portable). No FMA and no
@@ -138,6 +141,11 @@ FluidSolver::FluidSolver(const FluidParams& params, std::array<double, 2> gravit
     throw ConfigError(file + ": [fluid] the sound speed is zero: give reference_velocity > 0 "
                              "or gravity and a fluid depth");
   if (params_.boundaryMassFactor == 0) params_.boundaryMassFactor = autoMassFactor();
+  std::ostringstream what;
+  what << file << ": [fluid] particle_spacing = " << params_.spacing << " m";
+  config::checkFitsInMemory(countParticles(params_), kBytesPerParticle, what.str(),
+                            "use a larger particle_spacing (the count goes as 1/dp^2), smaller "
+                            "blocks, or a machine with more memory");
   ps_ = buildParticles(params_, eos_, std::hypot(gravity[0], gravity[1]), file, &namedWalls_);
   initialise();
 }

@@ -27,16 +27,31 @@ GeometryInfo describeGeometry(const FluidParams& p) {
 
 namespace {
 
+// Lattice points of spacing s across a length: at least one.
+double latticeCount(double length, double s) { return std::max(1.0, std::floor(length / s + 1e-6)); }
+
 // Points of a lattice of spacing s filling [min, max], s/2 inside the edges.
 template <class F>
 void fillBox(const BoxSpec& b, double s, F&& f) {
-  const int nx = std::max(1, static_cast<int>(std::floor((b.max[0] - b.min[0]) / s + 1e-6)));
-  const int ny = std::max(1, static_cast<int>(std::floor((b.max[1] - b.min[1]) / s + 1e-6)));
+  const int nx = static_cast<int>(latticeCount(b.max[0] - b.min[0], s));
+  const int ny = static_cast<int>(latticeCount(b.max[1] - b.min[1], s));
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) f(b.min[0] + (i + 0.5) * s, b.min[1] + (j + 0.5) * s);
 }
 
 }  // namespace
+
+double countParticles(const FluidParams& p) {
+  double n = 0;
+  const double dp = p.spacing, s = 0.5 * dp;
+  for (const auto& b : p.blocks)
+    n += latticeCount(b.max[0] - b.min[0], dp) * latticeCount(b.max[1] - b.min[1], dp);
+  for (const auto& w : p.walls)
+    if (!w.gate) n += latticeCount(w.max[0] - w.min[0], s) * latticeCount(w.max[1] - w.min[1], s);
+  for (const auto& g : p.segments)
+    if (!g.gate) n += 2 * latticeCount(std::hypot(g.b[0] - g.a[0], g.b[1] - g.a[1]), s);
+  return n;
+}
 
 ParticleSet buildParticles(const FluidParams& p, const Eos_Tait& eos, double gravity,
                            const std::string& file, std::vector<NamedWall>* named) {
@@ -73,7 +88,7 @@ ParticleSet buildParticles(const FluidParams& p, const Eos_Tait& eos, double gra
     const double dx = g.b[0] - g.a[0], dy = g.b[1] - g.a[1];
     const double len = std::hypot(dx, dy);
     const double tx = dx / len, ty = dy / len, nx = ty, ny = -tx;  // right-hand normal
-    const int n = std::max(1, static_cast<int>(std::floor(len / s + 1e-6)));
+    const int n = static_cast<int>(latticeCount(len, s));
     const std::int64_t first = nextId;
     for (int layer = 0; layer < 2; ++layer)
       for (int i = 0; i < n; ++i) {

@@ -42,6 +42,10 @@ struct NamedWall {
   std::int64_t count = 0;
 };
 
+/// How many particles buildParticles() makes, from the geometry alone (no allocation): for
+/// refusing a case too large for the machine before building it.
+double countParticles(const FluidParams& p);
+
 /// Builds every particle. Throws ConfigError naming `file` when a wall overlaps a fluid block or
 /// another wall (particles closer than the lattice allows). With `named`, also lists the named
 /// walls' particles, in the order of the case file (walls, then segments).

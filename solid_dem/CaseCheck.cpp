@@ -7,10 +7,6 @@
 
 namespace sphdem::solid {
 
-// README, Benchmarks: the bonded plate at 10 k-1 M discs, one thread, 2-core AMD EPYC VM.
-constexpr double kParticleStepsPerSecond = 14e6;
-constexpr double kBytesPerParticle = 750;
-
 std::string checkCase(const SolidCase& c, const config::CaseFile& file, const std::string& outDir,
                       bool coupled) {
   const std::string dir = config::checkRunDirectory(c.output, c.caseSettings, outDir);

@@ -6,7 +6,12 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
+#include <fstream>
+#include <optional>
+#include <sstream>
 #include <string>
+
+#include "common/Error.hpp"
 
 namespace sphdem::config {
 
@@ -39,6 +44,36 @@ struct RunEstimate {
     return buf;
   }
 };
+
+/// The memory this machine can give a new process without swapping: /proc/meminfo's
+/// MemAvailable [bytes]; nullopt where it cannot be read.
+inline std::optional<double> availableMemoryBytes() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  double kb = 0;
+  std::string unit;
+  while (in >> key >> kb) {
+    std::getline(in, unit);
+    if (key == "MemAvailable:") return kb * 1024.0;
+  }
+  return std::nullopt;
+}
+
+/// Fail fast, before allocating: throws ConfigError when `particles` at `bytesPerParticle`
+/// need more than the machine has available. `what` names the file and the key that sets the
+/// size ("case.toml: [fluid] particle_spacing = 1e-05 m"), `remedy` what to change.
+inline void checkFitsInMemory(double particles, double bytesPerParticle, const std::string& what,
+                              const std::string& remedy) {
+  const auto available = availableMemoryBytes();
+  const double need = particles * bytesPerParticle;
+  if (!available || need <= *available) return;
+  std::ostringstream m;
+  m.precision(3);
+  m << what << " makes " << particles << " particles, about " << need / 1e9 << " GB at the "
+    << bytesPerParticle << " B a particle measured; this machine has " << *available / 1e9
+    << " GB available (MemAvailable, /proc/meminfo): " << remedy;
+  throw ConfigError(m.str());
+}
 
 inline double stepsTo(double endTime, double dt) {
   return dt > 0 ? std::ceil(endTime / dt - 1e-9) : 0.0;

@@ -9,7 +9,9 @@
 #include <sstream>
 
 #include "common/Error.hpp"
+#include "common/config/CaseCheck.hpp"
 #include "common/neighbours/CellGrid.hpp"
+#include "solid_dem/CaseCheck.hpp"
 #include "solid_dem/geometry/HexPacking.hpp"
 
 namespace sphdem::solid {
@@ -47,6 +49,16 @@ Solver::Solver(const SolidConfig& c, std::array<double, 2> gravity, std::string 
   viscousRate_ = c.damping.viscousRate;
   for (const auto& w : c.walls) walls_.push_back({w.name, w.a[0], w.a[1], w.b[0], w.b[1]});
 
+  // Fail fast on a case too large for the machine, before anything is allocated.
+  double discs = 0, smallest = std::numeric_limits<double>::max();
+  for (const auto& body : c.bodies) {
+    discs += countDiscs(body);
+    smallest = std::min(smallest, body.radius);
+  }
+  config::checkFitsInMemory(discs, kBytesPerParticle,
+                            caseFile + ": [solid.bodies] radius = " + num(smallest) + " m",
+                            "use larger discs (the count goes as 1/r^2), smaller bodies, or a "
+                            "machine with more memory");
   buildBodies(c);
   buildBonds(c);
   buildBoundaries(c, caseFile);
@@ -68,6 +80,19 @@ Solver::Solver(const SolidConfig& c, std::array<double, 2> gravity, std::string 
 }
 
 Solver::~Solver() { delete grid_; }
+
+double countDiscs(const BodyConfig& body) {
+  const double r = body.radius;
+  const bool alongY = body.rowDirection == "y";
+  const double w = alongY ? body.size[1] : body.size[0], h = alongY ? body.size[0] : body.size[1];
+  const int rows = HexPacking::rowsFor(h, r);
+  double n = 0;
+  for (int j = 0; j < rows && j < 2; ++j) {  // rows alternate: even ones, then odd ones
+    const double inRow = std::max(0, HexPacking::columnsFor(w, r, (j % 2) ? r : 0.0));
+    n += inRow * std::ceil((rows - j) / 2.0);
+  }
+  return n;
+}
 
 void Solver::buildBodies(const SolidConfig& c) {
   for (std::size_t k = 0; k < c.bodies.size(); ++k) {

@@ -74,6 +74,9 @@ struct InterfaceParticles {
   std::vector<double> x, y, vx, vy, radius;
 };
 
+/// How many discs the hexagonal packing of `body` makes, from its size alone (no allocation).
+double countDiscs(const BodyConfig& body);
+
 class Solver {
  public:
   /// Builds the particles, bonds, boundary conditions and walls of `config`. `caseFile` names

@@ -2,9 +2,14 @@
 // allowed.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cmath>
+
 #include "common/Error.hpp"
+#include "common/config/CaseCheck.hpp"
 #include "common/config/CaseFile.hpp"
 #include "fluid_sph/FluidSolver.hpp"
+#include "fluid_sph/Geometry.hpp"
 
 using namespace sphdem;
 using namespace sphdem::fluid;
@@ -146,4 +151,38 @@ TEST(FluidConfig, BlockHeadSetsTheHydrostaticStart) {
   expectHas(errorOf("[fluid]\nparticle_spacing = 0.01\n[[fluid.blocks]]\nmin = [0.0, 0.0]\n"
                     "max = [0.1, 0.1]\nhead = -0.01\n"),
             {"tank.toml", "head"});
+}
+
+// A case too large for the machine is refused before anything is allocated, naming the key
+// (it used to allocate for 32 s and end in a bare std::bad_alloc). The count it is judged by
+// is the one the geometry builds: checked on a case with blocks, a wall box, segments and a
+// gate.
+TEST(FluidConfig, ParticleCountBeforeBuildingIsTheBuiltCount) {
+  FluidParams p;
+  config::Schema s;
+  declare(s, p);
+  config::CaseFile::fromString("[fluid]\nparticle_spacing = 0.007\n" + kTank +
+                                   "[[fluid.blocks]]\nmin = [0.2, 0.0]\nmax = [0.3137, 0.05]\n"
+                                   "[[fluid.walls]]\nmin = [0.4, 0.0]\nmax = [0.43, 0.2]\n"
+                                   "[[fluid.segments]]\na = [0.1, 0.0]\nb = [0.1, 0.1]\n"
+                                   "gate = true\n"
+                                   "[[fluid.segments]]\na = [0.5, 0.0]\nb = [0.6, 0.1]\n",
+                               "tank.toml")
+      .parse("fluid", s);
+  FluidSolver solver(p, {0.0, -9.81}, "tank.toml");
+  EXPECT_EQ(countParticles(p), static_cast<double>(solver.particles().size()));
+}
+
+TEST(FluidConfig, CaseLargerThanTheMachineIsRefusedBeforeBuilding) {
+  const auto available = config::availableMemoryBytes();
+  ASSERT_TRUE(available.has_value()) << "/proc/meminfo has no MemAvailable";
+  // A 1 m square block at a spacing that needs ten times the machine's memory (500 B a particle).
+  const double dp = std::sqrt(500.0 / (10.0 * *available));
+  const std::string toml = "[fluid]\nparticle_spacing = " + std::to_string(dp) +
+                           "\n[[fluid.blocks]]\nmin = [0.0, 0.0]\nmax = [1.0, 1.0]\n";
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string m = errorOf(toml);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+  expectHas(m, {"tank.toml", "[fluid] particle_spacing", "particles", "GB", "available",
+                "larger particle_spacing"});
 }

@@ -1,9 +1,11 @@
 // Every [solid] config error path by its message (file, key, value, what is allowed).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "common/Error.hpp"
+#include "common/config/CaseCheck.hpp"
 #include "common/config/CaseFile.hpp"
 #include "solid_dem/config/SolidConfig.hpp"
 #include "solid_dem/solver/Solver.hpp"
@@ -143,4 +145,30 @@ TEST(SolidConfig, VelocityOptionsOnlyForVelocityBoundaries) {
   std::string bad = kCase + kMaterial + kBody +
                     "[[solid.boundaries]]\nkind = \"velocity\"\ncomponents = \"z\"\n";
   expectHas(errorOf(bad), {"components", "\"z\"", "\"xy\""});
+}
+
+// A case too large for the machine is refused before any disc is allocated, naming the key; the
+// count it is judged by is the packing's own (checked for rows along x and along y, with an odd
+// and an even number of rows).
+TEST(SolidConfig, DiscCountBeforeBuildingIsTheBuiltCount) {
+  for (const char* body : {"[[solid.bodies]]\nsize = [0.01, 0.002]\nradius = 0.0005\n",
+                           "[[solid.bodies]]\nsize = [0.0107, 0.0031]\nradius = 0.0004\n",
+                           "[[solid.bodies]]\nsize = [0.004, 0.02]\nradius = 0.0005\n"
+                           "row_direction = \"y\"\n"}) {
+    SolidCase c = load(kCase + kMaterial + body);
+    Solver s(c.solid, c.caseSettings.gravity, c.path);
+    EXPECT_EQ(countDiscs(c.solid.bodies[0]), static_cast<double>(s.particles().size())) << body;
+  }
+}
+
+TEST(SolidConfig, CaseLargerThanTheMachineIsRefusedBeforeBuilding) {
+  const auto available = config::availableMemoryBytes();
+  ASSERT_TRUE(available.has_value()) << "/proc/meminfo has no MemAvailable";
+  // A 1 m square body of discs small enough to need ten times the machine (750 B a disc; a
+  // disc of radius r covers 2 sqrt(3) r^2 of the packing).
+  const double r = std::sqrt(750.0 / (10.0 * *available) / (2.0 * std::sqrt(3.0)));
+  const std::string m = errorOf(kCase + kMaterial + "[[solid.bodies]]\nsize = [1.0, 1.0]\n"
+                                "radius = " + std::to_string(r) + "\n");
+  expectHas(m, {"beam.toml", "[solid.bodies] radius", "particles", "GB", "available",
+                "larger discs"});
 }
