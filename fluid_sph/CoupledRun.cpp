@@ -58,6 +58,7 @@ RunResult runCoupled(const std::string& path, const RunOptions& options) {
     a.put("run.max_density_fluctuation", maxFluct);
     a.put("run.gauges_next", gaugeTimes.next());
     a.put("run.gauge_rows", static_cast<long long>(gauges ? gauges->rows() : 0));
+    coupling::stampCheckpoint(a, participant);
     if (gauges) gauges->flush();
     a.write(participant.checkpointPath());
     participant.checkpointWritten();
@@ -80,6 +81,7 @@ RunResult runCoupled(const std::string& path, const RunOptions& options) {
     participant.initialize();
     if (participant.isRestart()) {
       const auto a = checkpoint::StateArchive::read(participant.restartPath());
+      coupling::checkCheckpointWindow(a, participant);
       solver.restoreState(a);
       frames.resumeAt(a.getDouble("run.frames_next"));
       probes.resumeAt(a.getDouble("run.probes_next"));

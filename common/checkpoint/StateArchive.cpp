@@ -4,8 +4,10 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "common/Error.hpp"
+#include "common/checkpoint/Checksum.hpp"
 
 namespace sphdem::checkpoint {
 namespace {
@@ -31,6 +33,29 @@ const char* typeName(const StateArchive::Entry& e) {
   }
 }
 
+// Each dataset carries the FNV-1a 64 of its values' bytes (little-endian, as stored) in the
+// attribute `fnv1a64`, checked when it is read.
+constexpr const char* kChecksumAttribute = "fnv1a64";
+
+bool writeChecksum(hid_t ds, std::uint64_t h) {
+  hid_t space = H5Screate(H5S_SCALAR);
+  hid_t attr = H5Acreate2(ds, kChecksumAttribute, H5T_STD_U64LE, space, H5P_DEFAULT, H5P_DEFAULT);
+  const bool ok = attr >= 0 && H5Awrite(attr, H5T_NATIVE_UINT64, &h) >= 0;
+  if (attr >= 0) H5Aclose(attr);
+  H5Sclose(space);
+  return ok;
+}
+
+std::optional<std::uint64_t> readChecksum(hid_t ds) {
+  if (H5Aexists(ds, kChecksumAttribute) <= 0) return std::nullopt;
+  hid_t attr = H5Aopen(ds, kChecksumAttribute, H5P_DEFAULT);
+  std::uint64_t h = 0;
+  const bool ok = attr >= 0 && H5Aread(attr, H5T_NATIVE_UINT64, &h) >= 0;
+  if (attr >= 0) H5Aclose(attr);
+  if (!ok) return std::nullopt;
+  return h;
+}
+
 template <class T>
 bool writeOne(hid_t file, const std::string& name, const std::vector<T>& v) {
   hsize_t dims[1] = {v.size()};
@@ -40,6 +65,7 @@ bool writeOne(hid_t file, const std::string& name, const std::vector<T>& v) {
   bool ok = ds >= 0;
   if (ok && !v.empty())
     ok = H5Dwrite(ds, nativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0;
+  if (ok) ok = writeChecksum(ds, fnv1a64(v.data(), v.size() * sizeof(T)));
   if (ds >= 0) H5Dclose(ds);
   H5Sclose(space);
   return ok;
@@ -57,6 +83,7 @@ bool readOne(hid_t ds, std::size_t n, StateArchive::Entry& out) {
 struct ReadContext {
   std::map<std::string, StateArchive::Entry>* entries;
   std::string failed;
+  std::string checksumProblem;  // set when `failed` has a checksum missing or not matching
 };
 
 herr_t readVisitor(hid_t group, const char* name, const H5L_info_t*, void* data) {
@@ -83,9 +110,20 @@ herr_t readVisitor(hid_t group, const char* name, const H5L_info_t*, void* data)
   else ok = false;
   H5Tclose(type);
   H5Sclose(space);
+  const auto stored = ok ? readChecksum(ds) : std::nullopt;
   H5Dclose(ds);
   if (!ok) {
     ctx->failed = name;
+    return -1;
+  }
+  const std::uint64_t computed = std::visit(
+      [](const auto& v) { return fnv1a64(v.data(), v.size() * sizeof(v[0])); }, entry);
+  if (!stored || *stored != computed) {
+    ctx->failed = name;
+    ctx->checksumProblem =
+        !stored ? "has no checksum (attribute fnv1a64): written by an older version, or edited"
+                : "does not match its checksum (stored " + hex(*stored) + ", computed " +
+                      hex(computed) + "): the file was changed or damaged after it was written";
     return -1;
   }
   (*ctx->entries)[name] = std::move(entry);
@@ -166,6 +204,9 @@ StateArchive StateArchive::read(const std::string& path) {
   ReadContext ctx{&a.entries_, {}};
   herr_t rc = H5Literate(file, H5_INDEX_NAME, H5_ITER_INC, nullptr, readVisitor, &ctx);
   H5Fclose(file);
+  if (rc < 0 && !ctx.checksumProblem.empty())
+    throw IoError(path + ": checkpoint dataset '" + ctx.failed + "' " + ctx.checksumProblem +
+                  "; restart from another checkpoint or start afresh");
   if (rc < 0)
     throw IoError(path + ": checkpoint entry '" + ctx.failed +
                   "' cannot be read (not a 1-D float64/int64/int32/uint8 dataset)");

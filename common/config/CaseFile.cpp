@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "common/Error.hpp"
+#include "common/checkpoint/Checksum.hpp"
 
 namespace sphdem::config {
 
@@ -97,14 +98,7 @@ void CaseFile::parse(const std::string& section, const Schema& schema, bool must
 }
 
 std::string hashText(const std::string& text) {
-  unsigned long long h = 14695981039346656037ULL;  // FNV-1a 64 offset basis
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", h);
-  return buf;
+  return checkpoint::hex(checkpoint::fnv1a64(text.data(), text.size()));
 }
 
 }  // namespace sphdem::config

@@ -2,6 +2,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cmath>
+
+#include "common/Error.hpp"
 #include "common/config/CaseSettings.hpp"
 
 namespace sphdem::coupling {
@@ -30,6 +34,22 @@ ParticipantOptions participantOptions(const config::CaseFile& file, Role role,
   o.onWaiting = [](const std::string& what) { spdlog::info("{}", what); };
   if (settingsOut) *settingsOut = settings;
   return o;
+}
+
+void stampCheckpoint(checkpoint::StateArchive& a, const Participant& p) {
+  a.put("checkpoint.window", static_cast<long long>(p.window()));
+  a.put("checkpoint.time", p.time());
+}
+
+void checkCheckpointWindow(const checkpoint::StateArchive& a, const Participant& p) {
+  const long long window = a.getInteger("checkpoint.window");
+  const double time = a.getDouble("checkpoint.time");
+  if (window != static_cast<long long>(p.window()) ||
+      std::abs(time - p.time()) > 1e-9 * std::max(1.0, std::abs(p.time())))
+    throw IoError(a.source() + ": is the checkpoint of window " + std::to_string(window) +
+                  " (t = " + std::to_string(time) + " s), but the coupler restarts at window " +
+                  std::to_string(p.window()) + " (t = " + std::to_string(p.time()) +
+                  " s): a file copied from another checkpoint?");
 }
 
 }  // namespace sphdem::coupling

@@ -1,5 +1,6 @@
 #include "Checkpoints.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -7,6 +8,7 @@
 #include <toml++/toml.h>
 
 #include "common/Error.hpp"
+#include "common/checkpoint/Checksum.hpp"
 
 namespace sphdem::coupling {
 namespace fs = std::filesystem;
@@ -45,7 +47,17 @@ void writeCouplerCheckpoint(const std::string& dir, const CouplerCheckpoint& c) 
     << "window = " << c.window << "\n"
     << "time = " << c.time << "\n"
     << "largest_residual = " << c.largestResidual << "\n"
-    << "case_hash = \"" << c.caseHash << "\"\n";
+    << "case_hash = \"" << c.caseHash << "\"\n"
+    << "# The manifest: each side's file as it confirmed it (FNV-1a 64 of its bytes).\n";
+  for (const char* side : {"fluid", "solid"}) {
+    const std::string file = wdir + "/" + side + ".h5";
+    const auto h = checkpoint::fileChecksum(file);
+    if (!h) throw IoError(file + ": cannot be read back to record its checksum");
+    t << side << "_fnv1a64 = \"" << checkpoint::hex(*h) << "\"\n";
+  }
+  const std::string body = t.str();  // the manifest's checksum covers every line above it
+  t << "manifest_fnv1a64 = \"" << checkpoint::hex(checkpoint::fnv1a64(body.data(), body.size()))
+    << "\"\n";
   writeAtomically(wdir + "/coupler.toml", t.str());
   // Keep this and the previous complete checkpoint.
   std::string previous;
@@ -70,9 +82,25 @@ std::optional<CouplerCheckpoint> readLatestCheckpoint(const std::string& dir,
   const std::string file = wdir + "/coupler.toml";
   if (name.size() != 7 || name[0] != 'w')
     throw IoError(latest + ": names '" + name + "', expected wNNNNNN");
+  // The manifest's own checksum covers every line before it (an edited time or window).
+  std::string text;
+  {
+    std::ifstream m(file, std::ios::binary);
+    if (!m) throw IoError(file + ": missing, so the checkpoint is incomplete");
+    text.assign(std::istreambuf_iterator<char>(m), std::istreambuf_iterator<char>());
+  }
+  const std::string key = "manifest_fnv1a64 = \"";
+  const auto at = text.rfind(key);
+  if (at == std::string::npos)
+    throw IoError(file + ": has no manifest_fnv1a64 line: written by an older version, or edited");
+  const std::string stored = text.substr(at + key.size(), 16);
+  const std::string computed = checkpoint::hex(checkpoint::fnv1a64(text.data(), at));
+  if (stored != computed)
+    throw IoError(file + ": does not match its manifest checksum (stored " + stored +
+                  ", computed " + computed + "): it was changed after it was written");
   toml::table t;
   try {
-    t = toml::parse_file(file);
+    t = toml::parse(text, file);
   } catch (const toml::parse_error& e) {
     throw IoError(file + ": cannot read the coupler's checkpoint: " + std::string(e.description()));
   }
@@ -90,9 +118,21 @@ std::optional<CouplerCheckpoint> readLatestCheckpoint(const std::string& dir,
   if (c.caseHash != caseHash)
     throw IoError(file + ": made with case hash " + c.caseHash + ", but this case's is " + caseHash +
                   ": a restart needs the same case file");
-  for (const char* side : {"fluid.h5", "solid.h5"})
-    if (!fs::exists(wdir + "/" + side))
-      throw IoError(wdir + "/" + side + ": missing, so the checkpoint is incomplete");
+  if (!std::isfinite(c.time) || !std::isfinite(c.largestResidual) || c.largestResidual < 0)
+    throw IoError(file + ": time = " + std::to_string(c.time) + ", largest_residual = " +
+                  std::to_string(c.largestResidual) + ": both must be finite, the residual >= 0");
+  for (const char* side : {"fluid", "solid"}) {
+    const std::string path = wdir + "/" + side + ".h5";
+    if (!fs::exists(path)) throw IoError(path + ": missing, so the checkpoint is incomplete");
+    const auto want = t[std::string(side) + "_fnv1a64"].value<std::string>();
+    if (!want) throw IoError(file + ": has no " + side + "_fnv1a64 (the manifest is incomplete)");
+    const auto h = checkpoint::fileChecksum(path);
+    if (!h || checkpoint::hex(*h) != *want)
+      throw IoError(path + ": is not the file the " + side + " confirmed for window " +
+                    std::to_string(c.window) + " (checksum " + (h ? checkpoint::hex(*h) : "unreadable") +
+                    ", the manifest " + file + " says " + *want +
+                    "): it was changed, damaged or copied from another checkpoint");
+  }
   return c;
 }
 

@@ -119,6 +119,7 @@ RunSummary runCoupled(const SolidCase& c, const config::CaseFile& file,
     a.put("run.frames_written", static_cast<long long>(writer ? writer->frames() : 0));
     a.put("run.last_frame_time", writer ? writer->lastTime() : -1.0);
     series.forEach([&](const char* name, std::vector<double>& v) { a.put(name, v); });
+    coupling::stampCheckpoint(a, participant);
     a.write(participant.checkpointPath());
     participant.checkpointWritten();
   };
@@ -162,6 +163,7 @@ RunSummary runCoupled(const SolidCase& c, const config::CaseFile& file,
     participant.initialize();
     if (participant.isRestart()) {
       const auto a = checkpoint::StateArchive::read(participant.restartPath());
+      coupling::checkCheckpointWindow(a, participant);
       solver.restoreState(a);
       frames.resumeAt(a.getDouble("run.frames_next"));
       samples.resumeAt(a.getDouble("run.samples_next"));

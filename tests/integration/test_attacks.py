@@ -11,11 +11,15 @@ each through the README's commands on a small gate case:
   the run's (0), not 141;
 - the whole stack suspended (SIGSTOP of its group) for three deadlines and continued: it
   finishes, none taking the others' silence while stopped for death;
+- corrupt checkpoints: a value edited in a side's file, the coupler's time edited, one
+  window's file copied into another's, and that with the manifest forged to agree: each restart
+  refused (exit 2), naming the file and what differs;
 - a frozen coupler (SIGSTOP of it alone): the headline names the coupler, not the side that
   noticed.
 
 Run by ctest with SPHDEM_BUILD set to the build directory."""
 import os
+import pathlib
 import shutil
 import signal
 import subprocess
@@ -24,15 +28,30 @@ import tempfile
 import time
 import unittest
 
+import h5py
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 BUILD = os.environ.get("SPHDEM_BUILD", os.path.join(ROOT, "build"))
 sys.path.insert(0, HERE)
-from test_faults import TIMEOUT, alive, case_text, launch, read_pids, windows_done  # noqa: E402
+from test_faults import TIMEOUT, alive, case_text, launch, read_pids, windows_done  # noqa: E402,I100
 sys.path.insert(0, os.path.join(ROOT, "tests", "support"))
 import process_group  # noqa: E402
 
 SCRIPT = os.path.join(ROOT, "scripts", "run_coupled.sh")
+
+
+def fnv1a64(data: bytes) -> int:
+    """FNV-1a 64, as common/checkpoint/Checksum.hpp."""
+    h = 14695981039346656037
+    for b in data:
+        h = ((h ^ b) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+def fnv1a64_file(path):
+    with open(path, "rb") as f:
+        return f"{fnv1a64(f.read()):016x}"
 
 
 def wait_until(predicate, seconds, step=0.05):
@@ -139,6 +158,64 @@ class AttackTest(unittest.TestCase):
             stdout, stderr = proc.communicate(timeout=120)
         self.assertEqual(proc.returncode, 0, stdout + stderr)
         self.assertEqual(windows_done(out), 500)
+
+    def test_corrupt_checkpoints_are_refused_naming_what_differs(self):
+        case = os.path.join(self.dir, "checkpointed.toml")
+        with open(case, "w") as f:
+            f.write(case_text(end_time=0.012, checkpoint_interval=0.002))  # 300 windows
+        whole = os.path.join(self.dir, "whole")
+        r = process_group.run([SCRIPT, case, "--out", whole, "--build", BUILD], timeout=300)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        ckpt = os.path.join(whole, "checkpoints")
+        with open(os.path.join(ckpt, "latest")) as f:
+            latest = f.read().strip()
+        previous = sorted(d for d in os.listdir(ckpt) if d.startswith("w") and d != latest)[-1]
+
+        def attacked(name, change):
+            out = os.path.join(self.dir, name)
+            shutil.copytree(whole, out, ignore=shutil.ignore_patterns("coupler.ipc"))
+            change(os.path.join(out, "checkpoints", latest), os.path.join(out, "checkpoints", previous))
+            # The coupler refuses before the sides connect: no grace needed to let them finish.
+            r = process_group.run([SCRIPT, case, "--out", out, "--build", BUILD, "--restart"],
+                                  timeout=120, env=dict(os.environ, SPHDEM_STOP_GRACE="1"))
+            self.assertEqual(r.returncode, 2, f"{name}: " + r.stdout + r.stderr)
+            return r.stderr
+
+        def edit_value(w, _):  # one position a hair off, in place
+            with h5py.File(os.path.join(w, "fluid.h5"), "r+") as f:
+                name = next(k for k in sorted(f) if f[k].dtype.kind == "f" and f[k].size > 10)
+                f[name][0] = f[name][0] + 1e-9
+        self.assertIn("is not the file the fluid confirmed for window", attacked("value", edit_value))
+
+        def edit_time(w, _):
+            path = os.path.join(w, "coupler.toml")
+            text = pathlib.Path(path).read_text()
+            text = "\n".join("time = 0.5" if ln.startswith("time = ") else ln
+                              for ln in text.splitlines()) + "\n"
+            pathlib.Path(path).write_text(text)
+        self.assertIn("does not match its manifest checksum", attacked("time", edit_time))
+
+        def copy_solid(w, prev):
+            shutil.copy(os.path.join(prev, "solid.h5"), os.path.join(w, "solid.h5"))
+        err = attacked("copied", copy_solid)
+        self.assertIn("is not the file the solid confirmed", err)
+        self.assertIn("copied from another checkpoint", err)
+
+        def copy_with_forged_manifest(w, prev):
+            # A coupler that checks nothing (the manifest made to agree): the solid itself
+            # refuses a file of another window.
+            shutil.copy(os.path.join(prev, "solid.h5"), os.path.join(w, "solid.h5"))
+            path = os.path.join(w, "coupler.toml")
+            lines = pathlib.Path(path).read_text().splitlines()
+            lines = [ln for ln in lines if not ln.startswith("manifest_fnv1a64")]
+            lines = [f'solid_fnv1a64 = "{fnv1a64_file(os.path.join(w, "solid.h5"))}"'
+                     if ln.startswith("solid_fnv1a64") else ln for ln in lines]
+            text = "\n".join(lines) + "\n"
+            text += f'manifest_fnv1a64 = "{fnv1a64(text.encode()):016x}"\n'
+            pathlib.Path(path).write_text(text)
+        err = attacked("forged", copy_with_forged_manifest)
+        self.assertRegex(err, r"solid\.h5: is the checkpoint of window \d+ .* but the coupler "
+                              r"restarts at window \d+")
 
     def test_a_frozen_coupler_is_named(self):
         out = os.path.join(self.dir, "frozen")

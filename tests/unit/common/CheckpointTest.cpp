@@ -1,6 +1,7 @@
 // Restart building blocks: a StateArchive reads back bit for bit and names what is wrong with a
 // bad checkpoint; FrameWriter and SeriesWriter continue a file after its first k frames/rows.
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <cmath>
 #include <cstdint>
@@ -88,6 +89,47 @@ TEST(StateArchive, BadCheckpointsAreNamed) {
   std::ofstream(tmp.file("garbage.h5")) << "not hdf5";
   const std::string garbage = message([&] { StateArchive::read(tmp.file("garbage.h5")); });
   EXPECT_NE(garbage.find("garbage.h5"), std::string::npos) << garbage;
+}
+
+// A value changed after writing (a position, a kind, a bond state: any dataset) is refused on
+// reading, naming the file and the dataset; so is a dataset without its checksum.
+TEST(StateArchive, AChangedValueIsRefusedNamingTheDataset) {
+  const testutil::TempDir tmp("sphdem_checkpoint");
+  StateArchive a;
+  a.put("x", std::vector<double>{1, 2, 3});
+  a.put("kind", std::vector<std::int32_t>{0, 1, 2});
+  const std::string path = tmp.file("edited.h5");
+  a.write(path);
+  auto message = [&] {
+    try {
+      StateArchive::read(path);
+    } catch (const IoError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  ASSERT_EQ(message(), "no error");
+  {  // x[1] = 2 + 1e-12, in place, as an editor or a flipped bit would
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    hid_t ds = H5Dopen2(f, "x", H5P_DEFAULT);
+    const double v[3] = {1, 2 + 1e-12, 3};
+    ASSERT_GE(H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v), 0);
+    H5Dclose(ds);
+    H5Fclose(f);
+  }
+  const std::string changed = message();
+  EXPECT_NE(changed.find(path), std::string::npos) << changed;
+  EXPECT_NE(changed.find("dataset 'x' does not match its checksum"), std::string::npos) << changed;
+  {  // the checksum removed too: refused as unchecked
+    hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    hid_t ds = H5Dopen2(f, "x", H5P_DEFAULT);
+    ASSERT_GE(H5Adelete(ds, "fnv1a64"), 0);
+    H5Dclose(ds);
+    H5Fclose(f);
+  }
+  const std::string unchecked = message();
+  EXPECT_NE(unchecked.find("dataset 'x' has no checksum"), std::string::npos) << unchecked;
 }
 
 namespace {
