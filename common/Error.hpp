@@ -27,6 +27,13 @@ class IoError : public UserError {
   using UserError::UserError;
 };
 
+/// The disk of the run directory is full (output::requireFreeSpace): a run-time failure (exit
+/// 1), not an input error.
+class DiskFullError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// The run directory is in use by another process of the same role (config::RunLock).
 class RunDirectoryBusy : public UserError {
  public:

@@ -19,6 +19,7 @@
 #include "common/config/CaseSettings.hpp"
 #include "common/config/CouplingSettings.hpp"
 #include "common/config/RunDirectory.hpp"
+#include "common/output/DiskSpace.hpp"
 
 using namespace sphdem;
 
@@ -71,6 +72,7 @@ coupling::ImplicitOptions implicitOptions(const config::CouplingSettings& c,
 }  // namespace
 
 int main(int argc, char** argv) {
+  sphdem::output::disableHdf5ExitCleanup();  // common/output/DiskSpace.hpp: no crash after a full disk
   CLI::App app{"coupler: joins fluid_sph and solid_dem (or any program speaking proto/) over "
                "ZeroMQ, one coupling window at a time"};
   std::string casePath, outDir, logLevel = "info";

@@ -12,11 +12,13 @@
 #include "common/ExitCodes.hpp"
 #include "coupler/adapter/ExitCodeFor.hpp"
 #include "common/Log.hpp"
+#include "common/output/DiskSpace.hpp"
 #include "fluid_sph/CaseCheck.hpp"
 #include "fluid_sph/CoupledRun.hpp"
 #include "fluid_sph/FluidRun.hpp"
 
 int main(int argc, char** argv) {
+  sphdem::output::disableHdf5ExitCleanup();  // common/output/DiskSpace.hpp: no crash after a full disk
   CLI::App app{"fluid_sph: weakly compressible SPH (Wu, Yang & Wright, section 3)"};
   std::string casePath, logLevel = "info";
   sphdem::fluid::RunOptions options;

@@ -12,6 +12,7 @@
 #include "coupler/adapter/ExitCodeFor.hpp"
 #include "common/Log.hpp"
 #include "common/config/CaseFile.hpp"
+#include "common/output/DiskSpace.hpp"
 #include "solid_dem/CaseCheck.hpp"
 #include "solid_dem/config/SolidConfig.hpp"
 #include "solid_dem/coupled/CoupledRun.hpp"
@@ -19,6 +20,7 @@
 #include "solid_dem/solver/StandaloneRun.hpp"
 
 int main(int argc, char** argv) {
+  sphdem::output::disableHdf5ExitCleanup();  // common/output/DiskSpace.hpp: no crash after a full disk
   CLI::App app{"solid_dem: bonded DEM solid (Wu, Yang & Wright §2)"};
   std::string casePath, outDir, level = "info";
   int threads = 0;

@@ -2,12 +2,15 @@
 
 #include <hdf5.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <optional>
 
 #include "common/Error.hpp"
 #include "common/checkpoint/Checksum.hpp"
+#include "common/output/DiskSpace.hpp"
 
 namespace sphdem::checkpoint {
 namespace {
@@ -173,8 +176,13 @@ bool StateArchive::getBool(const std::string& name) const {
 void StateArchive::write(const std::string& path) const {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   const std::string tmp = path + ".tmp";
+  std::uintmax_t bytes = 0;
+  for (const auto& [name, entry] : entries_)
+    bytes += std::visit([](const auto& v) { return v.size() * sizeof(v[0]) + 1024; }, entry);
+  output::requireFreeSpace(path, bytes + bytes / 4, "the checkpoint");
   hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file < 0) throw IoError(tmp + ": cannot create the checkpoint file (is the directory writable?)");
+  if (file < 0)
+    throw IoError(tmp + ": cannot create the checkpoint file (" + std::strerror(errno) + ")");
   for (const auto& [name, entry] : entries_) {
     // (a plain reference: clang 14, which scripts/fuzz.sh uses, cannot capture a structured
     // binding)
@@ -183,12 +191,13 @@ void StateArchive::write(const std::string& path) const {
     if (!ok) {
       H5Fclose(file);
       std::remove(tmp.c_str());
-      throw IoError(tmp + ": cannot write checkpoint entry '" + name + "' (disk full?)");
+      throw IoError(tmp + ": cannot write checkpoint entry '" + name + "' (" +
+                    std::strerror(errno) + ")");
     }
   }
   if (H5Fclose(file) < 0) {
     std::remove(tmp.c_str());
-    throw IoError(tmp + ": cannot close the checkpoint file (disk full?)");
+    throw IoError(tmp + ": cannot close the checkpoint file (" + std::strerror(errno) + ")");
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);

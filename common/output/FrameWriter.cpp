@@ -4,15 +4,18 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cerrno>
 #include <charconv>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
 
 #include "common/Error.hpp"
+#include "common/output/DiskSpace.hpp"
 
 namespace sphdem::output {
 namespace {
@@ -140,7 +143,15 @@ FrameWriter::FrameWriter(std::string h5Path, OutputSpec spec, FrameWriterOptions
                        spec_.program() + " --output-reference prints what every dataset holds");
   H5Gclose(meta);
   H5Fflush(file_, H5F_SCOPE_GLOBAL);
+  frameBytes_ = fileBytes();
   writeXdmf();
+}
+
+void disableHdf5ExitCleanup() { H5dont_atexit(); }
+
+std::uintmax_t FrameWriter::fileBytes() const {
+  hsize_t size = 0;
+  return file_ >= 0 && H5Fget_filesize(file_, &size) >= 0 ? static_cast<std::uintmax_t>(size) : 0;
 }
 
 FrameWriter::FrameWriter(std::string h5Path, OutputSpec spec, Resume resume,
@@ -163,6 +174,7 @@ FrameWriter::FrameWriter(std::string h5Path, OutputSpec spec, Resume resume,
   frameCount_ = resume.keepFrames;
   if (frameCount_ > 0) rememberStored(frameCount_ - 1);
   H5Fflush(file_, H5F_SCOPE_GLOBAL);
+  frameBytes_ = frameCount_ > 0 ? fileBytes() / static_cast<std::uintmax_t>(frameCount_) : fileBytes();
   writeXdmf();
 }
 
@@ -271,6 +283,11 @@ std::size_t FrameWriter::blockIndex(const std::string& name) const {
 void FrameWriter::beginFrame(double time, long long step) {
   assert(!inFrame_);
   std::string path = "/frames/" + frameName(frameCount_);
+  // Room for this frame (twice the largest so far) and its XDMF, or a clear error now, with
+  // the file as complete as it was after the last frame.
+  requireFreeSpace(h5Path_, 2 * frameBytes_ + 64 * 1024 * (frames_.size() + 1),
+                   "frame " + std::to_string(frameCount_) + " (t = " + exact(time) + " s)");
+  frameStartBytes_ = fileBytes();
   group_ = H5Gcreate2(file_, path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   if (group_ < 0) throw IoError(h5Path_ + ": cannot create group " + path);
   writeScalarAttribute(group_, "time", time);
@@ -469,7 +486,10 @@ void FrameWriter::endFrame() {
   }
   H5Gclose(group_);
   group_ = -1;
-  if (H5Fflush(file_, H5F_SCOPE_GLOBAL) < 0) throw IoError(h5Path_ + ": flush failed");
+  if (H5Fflush(file_, H5F_SCOPE_GLOBAL) < 0)
+    throw IoError(h5Path_ + ": flush failed (" + std::strerror(errno) + ")");
+  const std::uintmax_t now = fileBytes();
+  if (now > frameStartBytes_) frameBytes_ = std::max(frameBytes_, now - frameStartBytes_);
   frames_.push_back(current_);
   ++frameCount_;
   inFrame_ = false;
@@ -527,15 +547,31 @@ void FrameWriter::writeXdmf() const {
     return false;
   };
   auto writeFile = [&](const std::string& path, const std::vector<std::size_t>& blocks) {
+    // Written beside and renamed into place only when complete: a full disk leaves the last
+    // good XDMF (it used to leave a file cut mid-element, or empty).
     const std::string tmp = path + ".tmp";
+    std::ostringstream text;
+    text << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n";
+    for (std::size_t b : blocks) collection(text, b);
+    text << " </Domain>\n</Xdmf>\n";
+    const std::string bytes = text.str();
+    requireFreeSpace(path, bytes.size(), "the XDMF file");
     {
-      std::ofstream x(tmp);
-      if (!x) throw IoError(tmp + ": cannot write the XDMF file");
-      x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n";
-      for (std::size_t b : blocks) collection(x, b);
-      x << " </Domain>\n</Xdmf>\n";
+      std::ofstream x(tmp, std::ios::trunc);
+      x << bytes;
+      x.flush();
+      if (!x) {
+        const int err = errno;
+        x.close();
+        std::error_code ec;
+        std::filesystem::remove(tmp, ec);
+        if (err == ENOSPC) requireFreeSpace(path, bytes.size(), "the XDMF file");
+        throw IoError(tmp + ": cannot write the XDMF file (" + std::strerror(err) + ")");
+      }
     }
-    std::filesystem::rename(tmp, path);
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) throw IoError(path + ": cannot move the XDMF file into place: " + ec.message());
   };
   // All blocks in one file (named blocks in the legacy reader), and one file per block:
   // ParaView's default Xdmf3 reader merges a file's grids into one unnamed dataset.

@@ -120,6 +120,10 @@ class FrameWriter {
   std::size_t selected_ = 0;  // the particle block being filled
   bool inFrame_ = false;
   int frameCount_ = 0;
+  // Bytes the file grew by in its largest frame so far (or its size before the first): the
+  // estimate of the next frame's, for requireFreeSpace (DiskSpace.hpp).
+  std::uintmax_t frameBytes_ = 0, frameStartBytes_ = 0;
+  std::uintmax_t fileBytes() const;
   std::map<std::string, Stored> last_;  // by path relative to the frame group
   std::map<std::size_t, std::string> vertices_;  // particle count -> /topology dataset
   std::size_t written_ = 0, linked_ = 0;

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "common/Error.hpp"
+#include "common/output/DiskSpace.hpp"
 
 namespace sphdem::output {
 namespace {
@@ -114,6 +115,10 @@ void SeriesWriter::append(const std::vector<double>& row) {
 
 void SeriesWriter::flush() {
   if (pendingRows_ == 0) return;
+  // Room for these rows (twice their bytes: chunks and metadata), or a clear error now, with
+  // the rows written before complete.
+  requireFreeSpace(path_, 2 * 8 * pendingRows_ * columns_.size() + 4096,
+                   std::to_string(pendingRows_) + " rows of its time series");
   hsize_t newSize[1] = {rows_ + pendingRows_}, start[1] = {rows_}, count[1] = {pendingRows_};
   for (std::size_t c = 0; c < columns_.size(); ++c) {
     hid_t ds = datasets_[c];

@@ -14,6 +14,9 @@ each through the README's commands on a small gate case:
 - corrupt checkpoints: a value edited in a side's file, the coupler's time edited, one
   window's file copied into another's, and that with the manifest forged to agree: each restart
   refused (exit 2), naming the file and what differs;
+- a full disk (a 6 MiB tmpfs): a clear error naming the file and the space needed, exit 1,
+  no crash; every frame listed reads back, every XDMF is well-formed; with space freed,
+  --restart runs to the end;
 - a frozen coupler (SIGSTOP of it alone): the headline names the coupler, not the side that
   noticed.
 
@@ -216,6 +219,58 @@ class AttackTest(unittest.TestCase):
         err = attacked("forged", copy_with_forged_manifest)
         self.assertRegex(err, r"solid\.h5: is the checkpoint of window \d+ .* but the coupler "
                               r"restarts at window \d+")
+
+    def test_a_full_disk_is_a_clear_error_and_a_restart_continues(self):
+        # A real small file system: tmpfs of 6 MiB (it fills after several checkpoints, at
+        # about t = 0.01 s of the 0.04), grown to 128 MiB for the restart ("free space"). Mounting needs root, which CI's machine gives (it installs with apt-get).
+        small = os.path.join(self.dir, "small")
+        os.makedirs(small)
+        mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=6m", "tmpfs", small],
+                                 capture_output=True, text=True)
+        if mounted.returncode != 0:
+            self.skipTest("cannot mount a small tmpfs here (needs root): " + mounted.stderr.strip())
+        try:
+            self.full_disk(small)
+        finally:
+            subprocess.run(["umount", "-l", small], capture_output=True)
+
+    def full_disk(self, small):
+        import xml.etree.ElementTree as ET
+        case = os.path.join(self.dir, "full.toml")
+        with open(case, "w") as f:
+            f.write(case_text(end_time=0.04, checkpoint_interval=0.001))  # 1000 windows
+        out = os.path.join(small, "run")
+        r = process_group.run([SCRIPT, case, "--out", out, "--build", BUILD], timeout=120,
+                              env=dict(os.environ, SPHDEM_STOP_GRACE="5"))
+        self.assertEqual(r.returncode, 1, r.stdout + r.stderr)  # a run-time failure, no crash
+        self.assertIn("the disk is full", r.stderr)
+        self.assertRegex(r.stderr, r"needs about [0-9.]+ MiB .* and [0-9.]+ MiB are free")
+        self.assertNotIn("killed by signal", r.stderr)
+        for name in ("coupler", "fluid", "solid"):
+            log = pathlib.Path(out, name + ".out").read_text()
+            self.assertNotIn("Segmentation", log, name)
+        # Every frame listed reads back; every XDMF is well-formed and names only datasets
+        # that exist.
+        from test_faults import read_every_frame
+        for name in ("fluid.h5", "solid.h5"):
+            self.assertGreaterEqual(read_every_frame(self, os.path.join(out, name)), 1, name)
+        for xmf in sorted(pathlib.Path(out).glob("*.xmf")):
+            for item in ET.parse(xmf).iter("DataItem"):
+                h5, dataset = item.text.split(":", 1)
+                with h5py.File(os.path.join(out, h5), "r") as f:
+                    self.assertIn(dataset, f, f"{xmf.name} names {item.text}")
+        self.assertTrue(os.path.exists(os.path.join(out, "checkpoints", "latest")),
+                        "no checkpoint before the disk filled: make the disk larger")
+        done = windows_done(out)
+        self.assertLess(done, 1000)
+        # Space freed: the restart runs to the end.
+        subprocess.run(["mount", "-o", "remount,size=128m", small], check=True)
+        r = process_group.run([SCRIPT, case, "--out", out, "--build", BUILD, "--restart"],
+                              timeout=300)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        self.assertEqual(windows_done(out), 1000)
+        print(f"\nfull disk: stopped after {done} of 1000 windows; the restart finished",
+              file=sys.stderr)
 
     def test_a_frozen_coupler_is_named(self):
         out = os.path.join(self.dir, "frozen")
