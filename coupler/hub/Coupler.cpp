@@ -69,6 +69,7 @@ void Coupler::handshake() {
                       " within " + formatSeconds(options_.connectTimeoutSeconds) + " s at " +
                       options_.endpoint + ": did it start, with the same endpoint?");
     }
+    if (link_->wasRefused(r->from)) continue;  // a second fluid or solid, refused already
     const auto& e = r->envelope;
     if (e.protocol_version() != kProtocolVersion)
       refuse(r->from, "protocol version " + std::to_string(e.protocol_version()) +
@@ -79,11 +80,18 @@ void Coupler::handshake() {
     const auto& h = e.hello();
     const auto role = roleOf(h.role());
     const std::string roleText = role ? roleName(*role) : "unspecified";
-    if (!role || roleText != r->from)
+    if (!role || !routingIdIsFor(r->from, *role))
       refuse(r->from, "role '" + roleText + "' does not match the connection's routing id '" +
-                          printableId(r->from) + "' (must be 'fluid' or 'solid')");
+                          printableId(r->from) + "' (must be 'fluid' or 'solid'), alone or "
+                          "followed by '.' and a suffix");
     ParticipantEntry& p = participants_[*role];
-    if (p.connected) refuse(r->from, "a " + roleText + " participant is already connected");
+    if (p.connected && p.routingId == r->from)  // the same connection twice: a broken peer
+      refuse(r->from, "a " + roleText + " participant is already connected");
+    if (p.connected) {  // another connection for a role taken: refuse it, wait for the other
+      link_->refuseLate(*r);
+      continue;
+    }
+    p.routingId = r->from;
     if (h.case_hash() != options_.caseHash)
       refuse(r->from, "case hash " + h.case_hash() + " differs from the coupler's " +
                           options_.caseHash +

@@ -17,14 +17,15 @@ using Clock = std::chrono::steady_clock;
 
 /// What every receive after the handshake refuses: another protocol version, and an Error
 /// (the sender failed).
-void refuseVersionOrError(const Received& r) {
+/// `who`: the role of a participant of the run, else the sender's routing id.
+void refuseVersionOrError(const Received& r, const std::string& who) {
   const auto& e = r.envelope;
   if (e.protocol_version() != kProtocolVersion)
-    throw CouplingError("coupler: the " + printableId(r.from) + " sent protocol version " +
+    throw CouplingError("coupler: the " + who + " sent protocol version " +
                         std::to_string(e.protocol_version()) + ", expected " +
                         std::to_string(kProtocolVersion));
   if (e.body_case() == v1::Envelope::kError)
-    throw PeerError("coupler: the " + printableId(r.from) + " (" + e.error().participant() +
+    throw PeerError("coupler: the " + who + " (" + e.error().participant() +
                     ") failed: " + e.error().reason());
 }
 
@@ -102,9 +103,14 @@ std::vector<Received> HubLink::receive(const std::vector<Expected>& expected) {
     auto r = channel_->receive(std::min(until, slice));
     if (channel_->secondsSinceSend() >= heartbeatSeconds_) heartbeatAll();
     if (!r) continue;
-    refuseVersionOrError(*r);
-    const auto& e = r->envelope;
+    if (refused_.count(r->from)) continue;  // a connection refused already (its Error, its Goodbye)
     const auto role = participants_.roleOf(r->from);
+    refuseVersionOrError(*r, role ? roleName(*role) : printableId(r->from));
+    const auto& e = r->envelope;
+    if (!role && e.body_case() == v1::Envelope::kHello) {  // a second fluid or solid: refuse it
+      refuseLate(*r);
+      continue;
+    }
     const std::size_t i = role ? nextFrom(*role) : expected.size();
     if (e.body_case() == v1::Envelope::kHeartbeat) {
       if (i < expected.size()) deadline[slot(*role)] = Clock::now() + timeout;
@@ -121,11 +127,32 @@ std::vector<Received> HubLink::receive(const std::vector<Expected>& expected) {
                           roleName(*role) + ", got " + bodyName(e) + " (messages out of order)");
     if (e.body_case() == v1::Envelope::kGoodbye) departed_[slot(*role)] = true;
     got[i] = std::move(*r);
+    got[i].from = roleName(*role);  // the hub names a side by its role; sends use the table's id
     done[i] = true;
     --left;
     deadline[slot(*role)] = Clock::now() + timeout;
   }
   return got;
+}
+
+void HubLink::refuseLate(const Received& r) {
+  const auto& h = r.envelope.hello();
+  std::string why = "this run is under way";
+  for (const auto& p : participants_.rows())
+    if (routingIdIsFor(r.from, p.role))
+      why = "this run already has its " + std::string(roleName(p.role)) + ", " + p.name + " (" +
+            p.program + "); a second " + roleName(p.role) + " is refused (another run on the "
+            "same endpoint or run directory?)";
+  v1::Envelope no;
+  no.mutable_error()->set_participant("coupler");
+  no.mutable_error()->set_reason(why);
+  try {
+    channel_->send(no, r.from, /*dontWait=*/true);
+  } catch (...) {
+  }
+  spdlog::error("refused a Hello from {} ({}, {}) on the live run: {}", printableId(r.from),
+                h.participant(), h.program(), why);
+  refused_.insert(r.from);
 }
 
 void HubLink::heartbeatAll() {
@@ -139,7 +166,7 @@ void HubLink::sendHeartbeat(Role to) {
   try {
     // A full queue means the peer is alive but busy (it reads once per heartbeat interval
     // while it computes): this heartbeat is skipped, not taken for a death.
-    if (!channel_->send(e, roleName(to), /*dontWait=*/true))
+    if (!channel_->send(e, participants_[to].routingId, /*dontWait=*/true))
       spdlog::debug("heartbeat to the {} skipped: its queue is full", roleName(to));
   } catch (const PeerError&) {
     throw PeerError("coupler: lost the connection to the " + label(to) +
@@ -155,7 +182,7 @@ void HubLink::lostConnection(Role to, const PeerError& e) const {
 bool HubLink::relay(Received& r, Role to, const RelayStamp& stamp) {
   auto& e = r.envelope;
   const bool senderSetLast = e.has_state() ? e.state().final_window() : e.forces().final_window();
-  const std::string peer = roleName(to);
+  const std::string peer = participants_[to].routingId;
   try {
     if (senderSetLast && !stamp.finalWindow) {  // only an encoding afresh can clear it (rare)
       if (e.has_state()) {
@@ -178,7 +205,7 @@ bool HubLink::relay(Received& r, Role to, const RelayStamp& stamp) {
 
 bool HubLink::sendState(const BulkScalars& s, const InterfaceStateView& v, Role to) {
   try {
-    return channel_->sendState(s, v, roleName(to));
+    return channel_->sendState(s, v, participants_[to].routingId);
   } catch (const PeerError& err) {
     lostConnection(to, err);
   }
@@ -186,7 +213,7 @@ bool HubLink::sendState(const BulkScalars& s, const InterfaceStateView& v, Role 
 
 bool HubLink::sendForces(const BulkScalars& s, const InterfaceForcesView& v, Role to) {
   try {
-    return channel_->sendForces(s, v, roleName(to));
+    return channel_->sendForces(s, v, participants_[to].routingId);
   } catch (const PeerError& err) {
     lostConnection(to, err);
   }
@@ -194,7 +221,7 @@ bool HubLink::sendForces(const BulkScalars& s, const InterfaceForcesView& v, Rol
 
 void HubLink::send(v1::Envelope& e, Role to) {
   try {
-    channel_->send(e, roleName(to));
+    channel_->send(e, participants_[to].routingId);
   } catch (const PeerError& err) {
     lostConnection(to, err);
   }
@@ -205,7 +232,7 @@ void HubLink::stopAll(const std::string& reason) noexcept {
     try {
       v1::Envelope e;
       e.mutable_stop()->set_reason(reason);
-      channel_->send(e, roleName(r));
+      channel_->send(e, participants_[r].routingId);
     } catch (...) {
       // The peer is gone already; nothing to tell it.
     }

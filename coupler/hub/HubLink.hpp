@@ -10,6 +10,7 @@
 #include <array>
 #include <chrono>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -69,6 +70,10 @@ class HubLink {
   /// Wall time spent inside receive() so far: waiting for the sides.
   double waitedSeconds() const { return waitedSeconds_; }
 
+  /// A Hello from a connection that is not this run's (a second fluid or solid): answered with
+  /// an Error saying why, logged; the run goes on.
+  void refuseLate(const Received& r);
+  bool wasRefused(const std::string& routingId) const { return refused_.count(routingId) != 0; }
  private:
   void heartbeatAll();
   void sendHeartbeat(Role to);
@@ -78,7 +83,8 @@ class HubLink {
   const ParticipantTable& participants_;
   double timeoutSeconds_, heartbeatSeconds_;
   std::array<bool, 2> departed_{};  // said Goodbye (fluid, solid): gone, not heartbeated
-  std::uint64_t resumesSeen_ = 0;   // SIGCONTs seen (Resume.hpp): deadlines restart after one
+  std::uint64_t resumesSeen_ = 0;
+  std::set<std::string> refused_;    // routing ids refused by refuseLate(): not heard again   // SIGCONTs seen (Resume.hpp): deadlines restart after one
   double waitedSeconds_ = 0;
 };
 

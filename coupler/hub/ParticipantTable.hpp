@@ -12,7 +12,7 @@ namespace sphdem::coupling {
 
 struct ParticipantEntry {
   Role role = Role::Fluid;
-  std::string routingId;  // the DEALER's routing id: "fluid" or "solid"
+  std::string routingId;  // the DEALER's routing id: "fluid", "solid", or with a ".suffix"
   std::string name;       // Hello.participant, for messages
   std::string program;    // Hello.program, for the log
   bool connected = false;
@@ -20,7 +20,7 @@ struct ParticipantEntry {
   bool supportsWindowIterations = false;  // Hello.supports_window_iterations
   std::string noWindowIterationsReason;   // Hello.no_window_iterations_reason
   /// "solid (solid_dem)": the role and the participant's own name, as messages show a side.
-  std::string label() const { return routingId + " (" + name + ")"; }
+  std::string label() const { return std::string(roleName(role)) + " (" + name + ")"; }
 };
 
 class ParticipantTable {

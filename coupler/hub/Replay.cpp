@@ -155,6 +155,7 @@ std::string ReplayResult::verdict(Role side) const {
 Replay::Replay(ReplayOptions options) : options_(std::move(options)) {
   record_ = RecordedRun::open(options_.recordPath);
   peer_ = roleName(options_.side);
+  peerId_ = peer_;
   peerName_ = peer_;
   if (!record_.caseHash.empty() && record_.caseHash != options_.caseHash)
     spdlog::warn("replay: the case file's hash {} differs from the record's {}: the {} must be "
@@ -169,7 +170,7 @@ void Replay::stop(const std::string& reason) noexcept {
   try {
     v1::Envelope e;
     e.mutable_stop()->set_reason(reason);
-    channel_->send(e, peer_, /*dontWait=*/true);
+    channel_->send(e, peerId_, /*dontWait=*/true);
   } catch (...) {
   }
 }
@@ -188,7 +189,7 @@ void Replay::receive(int expected, const char* what, void* out) {
     auto r = channel_->receive(left);
     if (!r) continue;
     auto& e = r->envelope;
-    if (r->from != peer_) {
+    if (r->from != peerId_) {
       // Someone else (the real other side, by mistake): refuse it, go on.
       v1::Envelope no;
       no.mutable_error()->set_participant("coupler");
@@ -244,10 +245,11 @@ void Replay::handshake() {
       if (fatal) throw CouplingError("replay: refused the " + r->from + ": " + why);
       spdlog::warn("replay: refused the '{}': {}", r->from, why);
     };
-    if (r->from != peer_) {
+    if (!routingIdIsFor(r->from, options_.side)) {
       refuse("this coupler is replaying a record for the " + peer_ + " alone", false);
       continue;
     }
+    peerId_ = r->from;  // "solid" or "solid.<suffix>" (Protocol.hpp)
     if (e.protocol_version() != kProtocolVersion)
       refuse("protocol version " + std::to_string(e.protocol_version()) +
              " is not supported; this coupler speaks version " + std::to_string(kProtocolVersion),
@@ -274,7 +276,7 @@ void Replay::handshake() {
   w->set_scheme("serial_explicit");
   w->set_timeout_s(options_.timeoutSeconds);
   w->set_heartbeat_interval_s(options_.heartbeatSeconds);
-  channel_->send(e, peer_);
+  channel_->send(e, peerId_);
 }
 
 bool Replay::same(double want, double got) const {
@@ -336,14 +338,14 @@ void Replay::runSolidWindow(std::uint64_t n, ReplayResult& r) {
   InterfaceForces f = record_.forces(n);
   v1::Envelope out;
   toMessage(f, *out.mutable_forces());
-  channel_->send(out, peer_);
+  channel_->send(out, peerId_);
 }
 
 void Replay::runFluidWindow(std::uint64_t n, ReplayResult& r) {
   InterfaceState s = record_.state(n);
   v1::Envelope out;
   toMessage(s, *out.mutable_state());
-  channel_->send(out, peer_);
+  channel_->send(out, peerId_);
   Received in;
   receive(v1::Envelope::kForces, "InterfaceForces", &in);
   InterfaceForces got = in.toForces();

@@ -81,7 +81,8 @@ class Replay {
   ReplayOptions options_;
   RecordedRun record_;
   std::unique_ptr<Channel> channel_;
-  std::string peer_, peerName_;
+  std::string peer_, peerName_;  // the role replayed for, the participant's name
+  std::string peerId_;           // its routing id, once its Hello came
 };
 
 }  // namespace sphdem::coupling

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <random>
 
 #include "Channel.hpp"
 #include "Messages.hpp"
@@ -38,6 +39,17 @@ const char* phaseName(int p) {
   return names[p];
 }
 
+}  // namespace
+
+namespace {
+// "solid.<16 hex digits>": unique per connection (Protocol.hpp, routingIdIsFor).
+std::string uniqueRoutingId(Role r) {
+  std::random_device rd;
+  const std::uint64_t v = (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%s.%016llx", roleName(r), static_cast<unsigned long long>(v));
+  return buf;
+}
 }  // namespace
 
 Participant::Participant(ParticipantOptions options) : options_(std::move(options)) {}
@@ -139,7 +151,7 @@ void Participant::initialize() {
   watchForResume();
   resumesSeen_ = resumeCount();
   channel_ = std::make_unique<Channel>(Channel::Kind::Dealer, options_.endpoint,
-                                       roleName(options_.role));
+                                       uniqueRoutingId(options_.role));
   lastMark_ = threadCpuSeconds();
   v1::Envelope hello;
   auto* h = hello.mutable_hello();

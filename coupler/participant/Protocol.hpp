@@ -15,6 +15,16 @@ inline constexpr std::uint32_t kProtocolVersion = 1;
 enum class Role { Fluid, Solid };
 inline const char* roleName(Role r) { return r == Role::Fluid ? "fluid" : "solid"; }
 
+/// A participant's ZeroMQ routing id: its role, alone ("solid") or with a suffix after a dot
+/// ("solid.3f9a..."). Our participants add a random suffix, so a second solid started on a live
+/// run is a connection of its own, which the coupler sees and refuses with a message; with
+/// equal routing ids ZeroMQ would drop it silently (proto/README.md §1).
+inline bool routingIdIsFor(const std::string& id, Role r) {
+  const std::string role = roleName(r);
+  return id == role || (id.size() > role.size() + 1 && id.compare(0, role.size(), role) == 0 &&
+                        id[role.size()] == '.');
+}
+
 /// "0.5", "60": seconds for messages.
 inline std::string formatSeconds(double s) {
   char buf[32];

@@ -22,7 +22,8 @@ def body_name(envelope) -> str:
 
 
 class Channel:
-    """Connects a DEALER to `endpoint` with routing id `identity` ("fluid" or "solid")."""
+    """Connects a DEALER to `endpoint` with routing id `identity` ("fluid", "solid", or one of
+    them with a ".suffix")."""
 
     def __init__(self, endpoint: str, identity: str):
         self.endpoint = endpoint

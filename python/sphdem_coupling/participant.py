@@ -32,6 +32,7 @@ the coupler may have a window redone until it accepts it. The same loops, plus
 from __future__ import annotations
 
 import enum
+import secrets
 import time as _time
 
 import numpy as np
@@ -128,7 +129,9 @@ class Participant:
         """Connects, sends Hello and waits for Welcome (the window schedule). Raises
         CouplingError if the coupler refuses (version, role, case) and PeerError if it is silent."""
         self._expect(Phase.CREATED, "initialize()")
-        self._channel = Channel(self.endpoint, self.role)
+        # Routing id "solid.<16 random hex digits>": unique, so a second solid on a live run
+        # reaches the coupler and is refused with a message (proto/README.md section 1).
+        self._channel = Channel(self.endpoint, f"{self.role}.{secrets.token_hex(8)}")
         self._mark = _time.thread_time()
         e = pb.Envelope()
         e.hello.participant = self.name

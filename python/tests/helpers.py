@@ -35,6 +35,7 @@ class FakeCoupler:
         self._socket.setsockopt(zmq.LINGER, 0)
         self._socket.bind(self.endpoint)
         self._sequence = 0
+        self._routing_ids: dict[str, str] = {}
         self.received = []
         self.error = None
         self._thread = threading.Thread(target=self._run, args=(script,), daemon=True)
@@ -69,16 +70,24 @@ class FakeCoupler:
         e = pb.Envelope()
         e.ParseFromString(data)
         self.received.append(e)
+        # A participant's routing id is its role and a unique suffix ("fluid.3f9a...",
+        # proto/README.md section 1): remembered, so a script can send to "fluid".
+        role = who.decode().split(".", 1)[0]
+        if role in ("fluid", "solid"):
+            self._routing_ids[role] = who.decode()
         return who.decode(), e
+
+    def _to(self, to: str) -> bytes:
+        return self._routing_ids.get(to, to).encode()
 
     def send(self, to: str, envelope, version: int = 1) -> None:
         self._sequence += 1
         envelope.protocol_version = version
         envelope.sequence = self._sequence
-        self._socket.send_multipart([to.encode(), envelope.SerializeToString()])
+        self._socket.send_multipart([self._to(to), envelope.SerializeToString()])
 
     def send_raw(self, to: str, *frames: bytes) -> None:
-        self._socket.send_multipart([to.encode(), *frames])
+        self._socket.send_multipart([self._to(to), *frames])
 
     def welcome(self, to: str, windows: int = 2, window_size: float = 1e-3, timeout_s: float = 5.0,
                 heartbeat_interval_s: float = 30.0) -> None:

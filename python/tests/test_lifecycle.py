@@ -39,7 +39,7 @@ class LifecycleTest(unittest.TestCase):
     def test_solid_runs_two_windows_and_says_goodbye(self):
         def script(fake):
             who, hello = fake.recv()
-            self.assertEqual(who, "solid")
+            self.assertRegex(who, r"^solid\.[0-9a-f]{16}$")  # role, unique suffix (proto §1)
             self.assertEqual(hello.hello.role, pb.ROLE_SOLID)
             self.assertEqual(hello.hello.case_hash, "abc123")
             self.assertEqual(hello.protocol_version, 1)

@@ -144,8 +144,12 @@ class Peer:
             self.socket.setsockopt(zmq.ROUTING_ID, rid)
             self.socket.connect(endpoint)
         self.sequence = 0
+        # The fake coupler: a role's routing id as its participant chose it ("solid.3f9a...",
+        # proto/README.md section 1), so a test can send `to="solid"`.
+        self.routing_ids: dict[str, str] = {}
 
     def send_frames(self, *frames: bytes, to: str | None = None) -> None:
+        to = self.routing_ids.get(to, to) if to is not None else None
         head = [to.encode()] if self.router else []
         self.socket.send_multipart(head + list(frames))
 
@@ -162,6 +166,10 @@ class Peer:
             raise AssertionError(f"nothing received within {timeout} s")
         frames = self.socket.recv_multipart()
         who = frames[0].decode(errors="replace") if self.router else None
+        if who:
+            role = who.split(".", 1)[0]
+            if role in ("fluid", "solid") and who != role:
+                self.routing_ids[role] = who
         e = pb.Envelope()
         e.ParseFromString(frames[-1])
         return who, e

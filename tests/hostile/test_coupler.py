@@ -129,6 +129,24 @@ class HostileParticipantsTest(unittest.TestCase):
         fluid.send(self.hello("fluid"))
         self.refused("refused the fluid: a fluid participant is already connected")
 
+    def test_a_second_fluid_is_refused_and_the_run_goes_on(self):
+        # Routing ids with suffixes, as our libraries make them: the second fluid is a
+        # connection of its own, answered with an Error; its Error back is not heard; the first
+        # fluid and the solid are welcomed.
+        first, second = self.peer("fluid.a1"), self.peer("fluid.b2")
+        first.send(self.hello("fluid"))
+        time.sleep(0.2)  # the first fluid's Hello is in first
+        second.send(self.hello("fluid", participant="intruder"))
+        _, err = second.recv_body("error", timeout=10)
+        self.assertIn("this run already has its fluid, fake_fluid (test_coupler.py); a second "
+                      "fluid is refused", err.error.reason)
+        second.send(envelope("error", participant="intruder", reason="refused"))
+        solid = self.peer("solid.c3")
+        solid.send(self.hello("solid"))
+        first.recv_body("welcome", timeout=10)
+        solid.recv_body("welcome", timeout=10)
+        self.assertIsNone(self.coupler.process.poll(), "the coupler must go on")
+
     def test_repeated_sequence_number(self):
         fluid = self.peer("fluid")
         fluid.send(self.hello("fluid"))

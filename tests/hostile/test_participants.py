@@ -24,7 +24,8 @@ class FakeCouplerTest(unittest.TestCase):
         proc = Process("fluid" if side == "fluid" else "solid", case, "--coupled", "--out",
                        os.path.join(d, "run"), "--threads", "1", directory=d)
         who, hello = coupler.recv_body("hello", timeout=60)
-        self.assertEqual(who, side)
+        # The role, then a unique suffix (proto/README.md section 1).
+        self.assertRegex(who, rf"^{side}\.[0-9a-f]{{16}}$")
         return coupler, proc
 
     def refused(self, side, script, expected, code=PEER_ERROR, error_reply=True):

@@ -2,6 +2,8 @@
 """Attacks of a careless or hostile user on a run directory and on the launch script (issue 16),
 each through the README's commands on a small gate case:
 
+- a second solid started on a live run (another --out, the same endpoint): refused at once
+  with a message on both sides, the live run untouched;
 - two stacks on one --out: the second is refused at once, naming the first one's pid and
   command; the first goes on, its coupler.ipc and coupling.h5 untouched; a lone fluid_sph or
   coupler started into that directory is refused the same way;
@@ -55,6 +57,10 @@ def fnv1a64(data: bytes) -> int:
 def fnv1a64_file(path):
     with open(path, "rb") as f:
         return f"{fnv1a64(f.read()):016x}"
+
+
+def restore_hangup():
+    signal.signal(signal.SIGHUP, signal.SIG_DFL)
 
 
 def wait_until(predicate, seconds, step=0.05):
@@ -118,9 +124,45 @@ class AttackTest(unittest.TestCase):
             for k in ("coupler", "fluid", "solid"):
                 self.assertTrue(alive(pids[k]), k)
 
+    def test_a_second_solid_on_a_live_run_is_refused_on_both_sides(self):
+        # Another --out (its own lock), the live run's endpoint: ZeroMQ used to drop it
+        # silently (one routing id "solid" for both), and it waited 60 s for a misleading end.
+        out = os.path.join(self.dir, "live")
+        with self.running_stack(out) as first:
+            pids = read_pids(out)
+            self.wait_going(out)
+            intruder_case = os.path.join(self.dir, "intruder.toml")
+            text = pathlib.Path(self.long_case).read_text()
+            ipc = os.path.join(out, "coupler.ipc")
+            text = text.replace("[coupling]\n", f'[coupling]\nendpoint = "ipc://{ipc}"\n', 1)
+            pathlib.Path(intruder_case).write_text(text)
+            t0 = time.monotonic()
+            r = process_group.run([os.path.join(BUILD, "solid_dem", "solid_dem"), intruder_case,
+                                   "--coupled", "--out", os.path.join(self.dir, "intruder")],
+                                  timeout=60)
+            took = time.monotonic() - t0
+            text = r.stdout + r.stderr
+            self.assertEqual(r.returncode, 3, text)  # refused by its peer, the coupler
+            self.assertIn("a second solid is refused", text)
+            self.assertIn("this run already has its solid, solid_dem", text)
+            self.assertLess(took, 10, "refused at once, not after a deadline")
+            log = pathlib.Path(out, "coupler.log").read_text()
+            self.assertRegex(log, r"refused a Hello from solid\.[0-9a-f]{16} \(solid_dem")
+            done = windows_done(out)
+            self.assertTrue(wait_until(lambda: windows_done(out) > done + 5, 30),
+                            "the live run stopped making progress: " +
+                            pathlib.Path(out, "coupler.log").read_text()[-2000:] +
+                            pathlib.Path(out, "solid.out").read_text()[-1000:])
+            for k in ("coupler", "fluid", "solid"):
+                self.assertTrue(alive(pids[k]), k)
+
     def stop_with(self, sig, code):
         out = os.path.join(self.dir, f"signal{sig}")
-        with self.running_stack(out) as proc:
+        # The launcher as from a terminal: SIGHUP at its default, whatever this test inherited
+        # (under nohup it is ignored, and bash cannot trap a signal ignored at its start).
+        cmd = [SCRIPT, self.long_case, "--out", out, "--build", BUILD]
+        with process_group.started(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                   text=True, preexec_fn=restore_hangup) as proc:
             pids = read_pids(out)
             self.wait_going(out)
             os.kill(proc.pid, sig)
