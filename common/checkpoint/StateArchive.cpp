@@ -210,7 +210,7 @@ StateArchive StateArchive::read(const std::string& path) {
   a.source_ = path;
   hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (file < 0) throw IoError(path + ": cannot open the checkpoint (missing or not HDF5)");
-  ReadContext ctx{&a.entries_, {}};
+  ReadContext ctx{&a.entries_, {}, {}};
   herr_t rc = H5Literate(file, H5_INDEX_NAME, H5_ITER_INC, nullptr, readVisitor, &ctx);
   H5Fclose(file);
   if (rc < 0 && !ctx.checksumProblem.empty())

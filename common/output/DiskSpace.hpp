@@ -37,11 +37,12 @@ inline void requireFreeSpace(const std::string& path, std::uintmax_t bytes,
   if (ec) return;
   const std::uintmax_t need = bytes + kReserveBytes;
   if (space.available >= need) return;
+  auto mib = [](std::uintmax_t b) { return static_cast<double>(b) / 1048576.0; };
   std::ostringstream m;
   m.precision(3);
-  m << path << ": the disk is full: " << what << " needs about " << need / 1048576.0
-    << " MiB (with a " << kReserveBytes / 1048576.0 << " MiB reserve), and "
-    << space.available / 1048576.0 << " MiB are free on the file system of " << dir.string()
+  m << path << ": the disk is full: " << what << " needs about " << mib(need)
+    << " MiB (with a " << mib(kReserveBytes) << " MiB reserve), and " << mib(space.available)
+    << " MiB are free on the file system of " << dir.string()
     << "; everything written before this is complete. Free space and continue with --restart "
        "(from the latest checkpoint), or choose another --out";
   throw DiskFullError(m.str());
