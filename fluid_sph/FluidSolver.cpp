@@ -12,7 +12,6 @@
 
 #include "common/Error.hpp"
 #include "common/config/CaseCheck.hpp"
-#include "fluid_sph/CaseCheck.hpp"
 
 // SPHDEM_FLUID_CLONES (CMake option, on by default on x86-64): the neighbour loops are also
 // compiled for AVX2 and picked at run time (the default build stays portable). No FMA and no

@@ -51,6 +51,11 @@ class StateArchive;
 
 namespace sphdem::fluid {
 
+// README, Benchmarks: the dam break at 20 k-1.3 M particles, one thread, 2-core AMD EPYC VM
+// (for --check's estimates and the memory check before the particles are built).
+inline constexpr double kParticleStepsPerSecond = 5.5e6;
+inline constexpr double kBytesPerParticle = 500;
+
 /// The wall-particle mass factor (× ρ0 Δp²) for which a fluid particle resting on a flat wall of
 /// two layers at Δp/2 (first fluid row Δp/2 above the wall line, layers at Δp/4 and 3Δp/4
 /// below) has Σ_j V_j ∇W_ij = 0: the wall completes the truncated kernel support.

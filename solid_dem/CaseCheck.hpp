@@ -7,10 +7,6 @@
 
 namespace sphdem::solid {
 
-// README, Benchmarks: the bonded plate at 10 k-1 M discs, one thread, 2-core AMD EPYC VM.
-inline constexpr double kParticleStepsPerSecond = 14e6;
-inline constexpr double kBytesPerParticle = 750;
-
 /// Validates the case (with [coupling] when `coupled`), the run directory (without creating
 /// it) and the endpoint, and returns what --check prints. Throws ConfigError / IoError.
 std::string checkCase(const SolidCase& c, const config::CaseFile& file, const std::string& outDir,

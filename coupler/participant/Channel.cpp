@@ -414,40 +414,46 @@ std::optional<Received> Channel::receive(std::chrono::milliseconds timeout) {
   // One blocking recv under a receive timeout: zmq_poll followed by recv looked at the
   // socket's command mailbox three or four times, each a poll and a getpid system call
   // (strace, elastic gate: 12 of each per window in the coupler).
-  // A signal (SIGCONT after a suspension, Resume.hpp) interrupts the wait (EINTR): it goes on
-  // for what is left of the timeout, so a caller sees a message or a timeout, as before.
+  // The first frame waits up to `timeout`; a signal (SIGCONT after a suspension, Resume.hpp)
+  // interrupts that wait (EINTR), which goes on for what is left, so a caller sees a message
+  // or a timeout, as before. The socket's receive timeout is set only when it changes.
   const auto end = std::chrono::steady_clock::now() + timeout;
-  auto recvPart = [&](zmq::message_t& m) {
+  auto setWait = [&](std::chrono::milliseconds left) {
+    const int ms = static_cast<int>(std::clamp<long long>(left.count(), 0, 1LL << 30));
+    if (ms != receiveTimeoutMs_) {
+      socket_->set(zmq::sockopt::rcvtimeo, ms);
+      receiveTimeoutMs_ = ms;
+    }
+  };
+  // `first`: the frame that waits; the rest of a message is there already (no new wait,
+  // only the retry on EINTR).
+  auto recvPart = [&](zmq::message_t& m, bool first) {
+    if (first) setWait(timeout);
     for (;;) {
-      const auto left = std::chrono::ceil<std::chrono::milliseconds>(
-          end - std::chrono::steady_clock::now());
-      const int ms = static_cast<int>(std::clamp<long long>(left.count(), 0, 1LL << 30));
-      if (ms != receiveTimeoutMs_) {
-        socket_->set(zmq::sockopt::rcvtimeo, ms);
-        receiveTimeoutMs_ = ms;
-      }
       try {
         return socket_->recv(m, zmq::recv_flags::none).has_value();
       } catch (const zmq::error_t& e) {
         if (e.num() != EINTR) throw;
       }
+      if (first)
+        setWait(std::chrono::ceil<std::chrono::milliseconds>(end - std::chrono::steady_clock::now()));
     }
   };
   Received r;
   auto frame = std::make_shared<zmq::message_t>();
   if (kind_ == Kind::Router) {
     zmq::message_t id;
-    if (!recvPart(id)) return std::nullopt;  // timed out
+    if (!recvPart(id, true)) return std::nullopt;  // timed out
     r.from = id.to_string();
-    (void)recvPart(*frame);  // the rest of a message is there
-  } else if (!recvPart(*frame)) {
+    (void)recvPart(*frame, false);
+  } else if (!recvPart(*frame, true)) {
     return std::nullopt;
   }
   // Drain every remaining frame: exactly one payload frame is allowed.
   bool extra = false;
   while (socket_->get(zmq::sockopt::rcvmore)) {
     zmq::message_t more;
-    (void)recvPart(more);
+    (void)recvPart(more, false);
     extra = true;
   }
   std::string who = kind_ == Kind::Dealer ? "the coupler" : "the " + printableId(r.from);

@@ -11,7 +11,6 @@
 #include "common/Error.hpp"
 #include "common/config/CaseCheck.hpp"
 #include "common/neighbours/CellGrid.hpp"
-#include "solid_dem/CaseCheck.hpp"
 #include "solid_dem/geometry/HexPacking.hpp"
 
 namespace sphdem::solid {

@@ -74,6 +74,11 @@ struct InterfaceParticles {
   std::vector<double> x, y, vx, vy, radius;
 };
 
+// README, Benchmarks: the bonded plate at 10 k-1 M discs, one thread, 2-core AMD EPYC VM
+// (for --check's estimates and the memory check before the discs are built).
+inline constexpr double kParticleStepsPerSecond = 14e6;
+inline constexpr double kBytesPerParticle = 750;
+
 /// How many discs the hexagonal packing of `body` makes, from its size alone (no allocation).
 double countDiscs(const BodyConfig& body);
 

@@ -82,6 +82,15 @@ void runFluid(const ParticipantOptions& o, std::vector<double>* sentFx,
   p.finalize();
 }
 
+/// Forces of zero on every particle of `s` (a fluid that only keeps the windows going).
+InterfaceForces zeroForces(const InterfaceState& s) {
+  InterfaceForces f;
+  f.ids = s.ids;
+  f.fx.assign(s.size(), 0.0);
+  f.fy.assign(s.size(), 0.0);
+  return f;
+}
+
 }  // namespace
 
 TEST_F(CouplerFixture, RelaysEveryWindowAndRecordsIt) {
@@ -328,11 +337,7 @@ TEST_F(CouplerFixture, HeartbeatsKeepASlowSideAlive) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       fluid.advance(std::min(fluid.maxTimeStepSize(), fluid.windowSize() / 40));
     }
-    InterfaceForces f;
-    f.ids = s.ids;
-    f.fx.assign(s.size(), 0.0);
-    f.fy.assign(s.size(), 0.0);
-    fluid.writeForces(f);
+    fluid.writeForces(zeroForces(s));
   }
   fluid.finalize();
   EXPECT_EQ(errorOf(solid), "");
@@ -366,11 +371,7 @@ TEST_F(CouplerFixture, HeartbeatThreadCoversSetupLongStepsAndTheLastWindow) {
     if (s.window == 0) std::this_thread::sleep_for(away);  // one long step
     while (!fluid.isWindowComplete())
       fluid.advance(std::min(fluid.maxTimeStepSize(), fluid.windowSize() / 4));
-    InterfaceForces f;
-    f.ids = s.ids;
-    f.fx.assign(s.size(), 0.0);
-    f.fy.assign(s.size(), 0.0);
-    fluid.writeForces(f);
+    fluid.writeForces(zeroForces(s));
   }
   std::this_thread::sleep_for(away);  // the last frame, before Goodbye
   fluid.finalize();
@@ -401,14 +402,11 @@ TEST_F(CouplerFixture, AHungSolverIsNoticedAfterComputeTimeout) {
   fo.computeTimeoutSeconds = 0.6;
   Participant fluid(fo);
   fluid.initialize();
-  InterfaceState s = fluid.readState();
+  fluid.readState();  // window 0's state; then the fluid stays away
   const auto t0 = std::chrono::steady_clock::now();
-  std::string hubError;
-  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(3) &&
-         hub.wait_for(std::chrono::milliseconds(10)) != std::future_status::ready) {
-  }
+  hub.wait_for(std::chrono::seconds(3));
   const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  hubError = errorOf(hub);
+  const std::string hubError = errorOf(hub);
   EXPECT_NE(hubError.find("from the fluid (test_fluid) and no heartbeat within 0.5 s"),
             std::string::npos) << hubError;
   EXPECT_GT(waited, 0.9);  // heartbeated for compute_timeout (0.6 s), then the 0.5 s deadline
